@@ -1,5 +1,6 @@
 # Robots: the world simulation and the simulated drivers (more below as they come).
 add_subdirectory(perception)
+add_subdirectory(formation)
 add_subdirectory(world_sim)
 add_subdirectory(driver_sim)
 add_subdirectory(agent)

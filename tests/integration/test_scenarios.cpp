@@ -2,6 +2,8 @@
 // (`comuros demo`), checked on what crossed DDS in what order.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "demo_run.h"
 
 namespace comuros {
@@ -71,6 +73,71 @@ TEST(Scenarios, HospitalChangeOfMindStopsTheDeliveryAndBringsThePlateBack) {
   EXPECT_LT(t.find("goal", "helper_arm", ""), 0) << "the helper arm is never asked to serve\n" << demo.explain();
   EXPECT_EQ(demo.goal_state_of("place the plate on the bed table"), TASK_CANCELLED) << demo.explain();
   EXPECT_EQ(demo.goal_state_of("carry the plate back"), TASK_COMPLETED) << demo.explain();
+}
+
+// The three members' results of one formation primitive after `from`: the index of the
+// last (all must come), or -1.
+long all_members(testing::Timeline& t, const std::string& primitive, long from, int code) {
+  long last = -1;
+  for (const char* member : {"waffle3", "burger1", "burger2"}) {
+    const long at = t.find("result", member, primitive, from, code);
+    if (at < 0) return -1;
+    last = std::max(last, at);
+  }
+  return last;
+}
+
+TEST(Scenarios, FormationBringsTheBoxTheArmPushesTheBallInAndTheTeamDelivers) {
+  testing::DemoRun demo("formation");
+  ASSERT_EQ(demo.run({"--scenario", "formation_transport"}), 0) << demo.explain();
+  testing::Timeline& t = demo.timeline;
+  const long at_arm = all_members(t, "formation_go_to", 0, kOk);
+  ASSERT_GE(at_arm, 0) << "all three members bring the box\n" << demo.explain();
+  const long push = t.find("goal", "x_arm", "push_into", 0);
+  ASSERT_GE(push, 0) << demo.explain();
+  EXPECT_GT(push, at_arm) << "the arm pushes once the box is there\n" << demo.explain();
+  const long pushed = t.find("result", "x_arm", "push_into", push, kOk);
+  ASSERT_GE(pushed, 0) << demo.explain();
+  for (const char* member : {"waffle3", "burger1", "burger2"}) {
+    EXPECT_GT(t.find("goal", member, "formation_carry_to", 0), pushed) << member << "\n" << demo.explain();
+  }
+  EXPECT_GE(all_members(t, "formation_carry_to", pushed, kOk), 0) << demo.explain();
+  ASSERT_EQ(demo.report["goals"].size(), 1u) << demo.explain();
+  EXPECT_EQ(demo.report["goals"][0]["classification"], "coordinated");
+  EXPECT_EQ(demo.goal_state_of("Deliver the blue ball"), TASK_COMPLETED) << demo.explain();
+}
+
+TEST(Scenarios, FormationBallOutsideTheBoxIsHandedToThePersonThenTheTeamDelivers) {
+  testing::DemoRun demo("formation-ball-outside");
+  ASSERT_EQ(demo.run({"--scenario", "formation_transport", "--variant", "ball-outside"}), 0) << demo.explain();
+  testing::Timeline& t = demo.timeline;
+  const long push = t.find("goal", "x_arm", "push_into", 0);
+  ASSERT_GE(push, 0) << demo.explain();
+  EXPECT_GE(t.find("result", "x_arm", "push_into", push, DRIVER_FAILED), 0)
+      << "the camera saw the ball outside: the push failed\n" << demo.explain();
+  bool relevant = false;
+  for (const ClassifiedEvent& e : demo.classified) {
+    relevant = relevant || (e.source() == "x_arm" && e.relevant() && e.text().find("has not fallen into") != std::string::npos);
+  }
+  EXPECT_TRUE(relevant) << "the arm's event is relevant\n" << demo.explain();
+  EXPECT_LT(t.find("goal", "x_arm", "push_into", push + 1), 0) << "no robot tries again\n" << demo.explain();
+  // The person was asked, said done, and only then did the team deliver.
+  double asked = -1.0;
+  double done = -1.0;
+  for (const auto& line : demo.report["chat"]) {
+    const std::string text = line["text"];
+    if (asked < 0 && line["role"] == "task_manager" && text.find("Human help needed") != std::string::npos) asked = line["t"];
+    if (done < 0 && line["role"] == "human") done = line["t"];
+  }
+  ASSERT_GE(asked, 0.0) << demo.explain();
+  ASSERT_GT(done, asked) << demo.explain();
+  bool human_step = false;
+  for (const auto& task : demo.report["tasks"]) {
+    human_step = human_step || (task["kind"] == "human" && task["status"] == "COMPLETED");
+  }
+  EXPECT_TRUE(human_step) << demo.report["tasks"].dump(2);
+  EXPECT_GE(all_members(t, "formation_carry_to", push, kOk), 0) << demo.explain();
+  EXPECT_EQ(demo.goal_state_of("Deliver the blue ball"), TASK_COMPLETED) << demo.explain();
 }
 
 }  // namespace

@@ -30,7 +30,7 @@ const std::vector<VerbPhrase>& verb_phrases() {
         {{"lie", "down"}, Verb::kSit},        {{"stand", "up"}, Verb::kStand},     {{"get", "up"}, Verb::kStand},
         {{"stand"}, Verb::kStand},            {{"look", "for"}, Verb::kFind},      {{"search", "for"}, Verb::kFind},
         {{"find"}, Verb::kFind},              {{"locate"}, Verb::kFind},           {{"stop"}, Verb::kStop},
-        {{"halt"}, Verb::kStop},              {{"freeze"}, Verb::kStop},
+        {{"push"}, Verb::kPush},              {{"halt"}, Verb::kStop},              {{"freeze"}, Verb::kStop},
     };
     std::stable_sort(v.begin(), v.end(), [](const VerbPhrase& a, const VerbPhrase& b) {
       return a.words.size() > b.words.size();
@@ -285,6 +285,16 @@ std::vector<ParsedGoal> parse_command(std::string_view text, const Lexicon& lexi
           clause.object = resolve_object(c, {after.first, *prep}, last_object, "place", problem);
           if (problem.empty())
             clause.target = resolve_target(c, {*prep + 1, after.last}, clause.robot, "place", problem);
+          break;
+        }
+        case Verb::kPush: {
+          auto prep = find_word(c, after, {"into", "in", "onto"}, false);
+          if (!prep) {
+            problem = "'push' needs what catches the object ('push <object> into <robot or team>')";
+            break;
+          }
+          clause.object = resolve_object(c, {after.first, *prep}, last_object, "push", problem);
+          if (problem.empty()) clause.target = resolve_target(c, {*prep + 1, after.last}, clause.robot, "push", problem);
           break;
         }
         case Verb::kFind:

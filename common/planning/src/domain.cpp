@@ -90,6 +90,8 @@ Expected<PrimitiveSchema> parse_primitive(const nlohmann::json& decl, const std:
   if (!decl.is_object()) return invalid(where, "must be an object");
   if (auto e = detail::get_string(decl, where, "name", prim.name, true)) return *e;
   if (!is_identifier(prim.name)) return invalid(at_key(where, "name"), "must be an identifier, got '" + prim.name + "'");
+  if (auto e = detail::get_string(decl, where, "verb", prim.verb, false)) return *e;
+  if (!prim.verb.empty() && prim.verb != "push") return invalid(at_key(where, "verb"), "'" + prim.verb + "': only \"push\" (or omit it)");
   const nlohmann::json* args = nullptr;
   if (auto e = detail::get_array(decl, where, "args", args, false)) return *e;
   if (args != nullptr) {

@@ -254,20 +254,48 @@ Problem ground(const World& world, const std::vector<PlanningGoal>& goals, const
   }
 
   if (options.human) {
-    std::set<int> offered;
+    // The person can make a goal fact true, or put an object where a robot
+    // needs it but no robot can bring it (a precondition the robots cannot
+    // reach): the ball into the box, and the team carries it from there.
+    std::vector<int> wanted;
     for (const auto& conds : pb.goals)
       for (const auto& cond : conds)
-        for (const auto& alt : cond.alternatives)
-          for (int f : alt) {
-            const Atom& fact = pb.facts.atom(f);
-            if (fact.pred == "done_" || pb.fluent_preds.count(fact.pred) == 0 || !offered.insert(f).second) continue;
-            GroundAction ga;
-            ga.robot = kHuman;
-            ga.add = {f};
-            ga.cost = kHumanActionCost;
-            ga.text = human_task_text(fact, world);
-            pb.actions.push_back(std::move(ga));
-          }
+        for (const auto& alt : cond.alternatives) wanted.insert(wanted.end(), alt.begin(), alt.end());
+    std::vector<char> reachable(pb.facts.size() + 1, 0);
+    for (int f : init_ids) reachable[static_cast<std::size_t>(f)] = 1;
+    for (bool grew = true; grew;) {
+      grew = false;
+      for (const auto& ga : pb.actions) {
+        if (!std::all_of(ga.pre.begin(), ga.pre.end(), [&](int f) { return reachable[static_cast<std::size_t>(f)] != 0; })) continue;
+        for (int f : ga.add) {
+          if (reachable[static_cast<std::size_t>(f)] == 0) grew = true;
+          reachable[static_cast<std::size_t>(f)] = 1;
+        }
+      }
+    }
+    for (const auto& ga : pb.actions)
+      for (int f : ga.pre) {
+        const Atom& fact = pb.facts.atom(f);
+        if (reachable[static_cast<std::size_t>(f)] == 0 && fact.pred == "on" && world.object(fact.args[0]) != nullptr) {
+          wanted.push_back(f);
+        }
+      }
+    std::set<int> offered;
+    for (int f : wanted) {
+      const Atom& fact = pb.facts.atom(f);
+      if (fact.pred == "done_" || pb.fluent_preds.count(fact.pred) == 0 || !offered.insert(f).second) continue;
+      GroundAction ga;
+      ga.robot = kHuman;
+      ga.add = {f};
+      ga.cost = kHumanActionCost;
+      if ((fact.pred == "at" || fact.pred == "on") && fact.args.size() == 2) {
+        const auto from = world.position_of(fact.args[0]);
+        const auto to = world.position_of(fact.args[1]);
+        if (from && to) ga.cost += kHumanCostPerMetre * dist(*from, *to);
+      }
+      ga.text = human_task_text(fact, world);
+      pb.actions.push_back(std::move(ga));
+    }
   }
 
   // Deletes, with wildcards expanded over every fact that exists by now.

@@ -316,14 +316,43 @@ json plan_world(World world, PlanStats* stats) {
   }
   std::map<std::string, std::vector<std::string>> per_robot;
   std::vector<std::string> robot_order;
+  // A team's step goes to all its members (one coordinated step); a stop names one
+  // robot, so a team's stop becomes one stop per member, and whatever waited for
+  // it waits for all of them.
+  std::map<std::string, std::vector<std::string>> expanded;  // team stop id -> member stop ids
+  std::set<std::string> team_goals;
   for (const auto& s : built.steps) {
-    json js = {{"id", s.id},         {"kind", s.robot == kHuman ? std::string("human") : s.kind},
-               {"assignees", {s.robot}}, {"task", s.task},
-               {"depends_on", s.depends_on}, {"resumes", s.resumes},
-               {"goal", s.goal >= 0 && static_cast<std::size_t>(s.goal) < which.size() ? goals[which[static_cast<std::size_t>(s.goal)]].id : ""}};
-    out["steps"].push_back(js);
+    const RobotInfo* actor = world.robot(s.robot);
+    const bool team = actor != nullptr && actor->is_team();
+    const std::string goal_id =
+        s.goal >= 0 && static_cast<std::size_t>(s.goal) < which.size() ? goals[which[static_cast<std::size_t>(s.goal)]].id : "";
+    std::vector<std::string> depends;
+    for (const auto& d : s.depends_on) {
+      auto e = expanded.find(d);
+      if (e == expanded.end()) depends.push_back(d);
+      else depends.insert(depends.end(), e->second.begin(), e->second.end());
+    }
+    auto emit = [&](const std::string& id, const std::vector<std::string>& assignees) {
+      out["steps"].push_back({{"id", id}, {"kind", s.robot == kHuman ? std::string("human") : s.kind},
+                              {"assignees", assignees}, {"task", s.task}, {"depends_on", depends},
+                              {"resumes", s.resumes}, {"goal", goal_id}});
+    };
+    if (team && s.kind == "stop") {
+      for (const auto& member : actor->members) {
+        expanded[s.id].push_back(s.id + "-" + member);
+        emit(s.id + "-" + member, {member});
+      }
+    } else {
+      emit(s.id, team ? actor->members : std::vector<std::string>{s.robot});
+      if (team && s.kind != "stop") team_goals.insert(goal_id);
+    }
     if (per_robot.count(s.robot) == 0) robot_order.push_back(s.robot);
     per_robot[s.robot].push_back(s.task);
+  }
+  for (auto& g : out["goals"]) {
+    if (team_goals.count(g["id"].get<std::string>()) > 0 && g["classification"] != "infeasible") {
+      g["classification"] = "coordinated";
+    }
   }
   std::string summary;
   if (!built.steps.empty()) {

@@ -43,6 +43,7 @@ const char* verb_text(Verb verb) {
     case Verb::kPick: return "pick";
     case Verb::kTake: return "take";
     case Verb::kPlace: return "place";
+    case Verb::kPush: return "push";
     case Verb::kSit: return "sit";
     case Verb::kStand: return "stand";
     case Verb::kFind: return "find";
@@ -59,6 +60,7 @@ std::string render(const Clause& c) {
     case Verb::kPick: return s + "pick " + c.object;
     case Verb::kTake: return s + "take " + c.object + " from " + c.target;
     case Verb::kPlace: return s + "place " + c.object + " on " + c.target;
+    case Verb::kPush: return s + "push " + c.object + " into " + c.target;
     case Verb::kFind: return s + "find " + c.object;
     case Verb::kSit:
     case Verb::kStand:
@@ -79,7 +81,8 @@ std::optional<std::vector<Atom>> clause_goal(const Clause& c, const std::string&
     case Verb::kTake:
       if (r.empty()) return std::nullopt;
       return std::vector<Atom>{{"holding", {r, c.object}}};
-    case Verb::kPlace: return std::vector<Atom>{{"on", {c.object, c.target}}};
+    case Verb::kPlace:
+    case Verb::kPush: return std::vector<Atom>{{"on", {c.object, c.target}}};
     case Verb::kSit:
       if (r.empty()) return std::nullopt;
       return std::vector<Atom>{{"sitting", {r}}};
@@ -100,7 +103,8 @@ std::vector<Atom> clause_effects(const Clause& c, const std::string& r) {
     case Verb::kCarry: return {{"at", {c.object, c.target}}, {"at", {r, c.target}}};
     case Verb::kPick:
     case Verb::kTake: return {{"holding", {r, c.object}}};
-    case Verb::kPlace: return {{"on", {c.object, c.target}}};
+    case Verb::kPlace:
+    case Verb::kPush: return {{"on", {c.object, c.target}}};
     case Verb::kSit: return {{"sitting", {r}}};
     case Verb::kStand: return {{"standing", {r}}};
     case Verb::kFind: return {{"seen", {r, c.object}}};
@@ -115,7 +119,9 @@ std::optional<Clause> clause_of_call(const PrimitiveSchema& prim, const std::str
   std::vector<std::string> choices = values;
   choices.push_back("");
   // Most specific verbs first: carry_to also moves the robot, but it is a carry.
-  for (Verb v : {Verb::kCarry, Verb::kPlace, Verb::kTake, Verb::kPick, Verb::kFind, Verb::kSit, Verb::kStand, Verb::kGo}) {
+  for (Verb v : {Verb::kCarry, Verb::kPush, Verb::kPlace, Verb::kTake, Verb::kPick, Verb::kFind, Verb::kSit, Verb::kStand,
+                 Verb::kGo}) {
+    if ((v == Verb::kPush) != (prim.verb == "push")) continue;  // a push is only what says so
     for (const auto& object : choices) {
       for (const auto& target : choices) {
         Clause c;
@@ -123,8 +129,9 @@ std::optional<Clause> clause_of_call(const PrimitiveSchema& prim, const std::str
         c.robot = robot;
         c.object = object;
         c.target = target;
-        bool needs_object = v == Verb::kCarry || v == Verb::kPlace || v == Verb::kPick || v == Verb::kTake || v == Verb::kFind;
-        bool needs_target = v == Verb::kCarry || v == Verb::kPlace || v == Verb::kGo || v == Verb::kTake;
+        bool needs_object = v == Verb::kCarry || v == Verb::kPlace || v == Verb::kPush || v == Verb::kPick ||
+                            v == Verb::kTake || v == Verb::kFind;
+        bool needs_target = v == Verb::kCarry || v == Verb::kPlace || v == Verb::kPush || v == Verb::kGo || v == Verb::kTake;
         if (needs_object == object.empty() || needs_target == target.empty()) continue;
         if (v == Verb::kTake && (target == object || prim.args.size() < 2)) continue;  // "from" is an argument of its own
         if (contains_all(adds, clause_effects(c, robot))) return c;
@@ -144,6 +151,7 @@ std::optional<Call> call_for_clause(const Clause& clause, const std::string& rob
   std::optional<Call> best;
   std::size_t best_adds = 0;
   for (const auto& prim : primitives) {
+    if ((clause.verb == Verb::kPush) != (prim.verb == "push")) continue;
     std::vector<std::vector<std::string>> all;
     std::vector<std::string> cur;
     assignments(prim.args.size(), choices, cur, all);

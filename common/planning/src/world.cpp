@@ -1,5 +1,6 @@
 #include "comuros/planning/world.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "json_access.h"
@@ -92,6 +93,9 @@ Expected<RobotInfo> load_robot(const json& j, const std::string& where, bool nee
     const json& s = *it;
     if (!s.is_object()) return invalid(sw, "must be an object");
     if (auto e = detail::get_point(s, sw, "pose", r.pose, false)) return *e;
+    if (auto pose = s.find("pose"); pose != s.end() && pose->is_array() && pose->size() == 3 && (*pose)[2].is_number()) {
+      r.theta = (*pose)[2].get<double>();
+    }
     if (auto d = s.find("descriptors"); d != s.end() && !d->is_null()) {
       if (!d->is_object()) return invalid(at_key(sw, "descriptors"), "must be an object");
       if (auto e = detail::get_string(*d, at_key(sw, "descriptors"), "posture", r.posture, false)) return *e;
@@ -116,6 +120,66 @@ std::optional<Error> each(const json& ctx, const char* key, F&& f) {
     std::string w = at_index(at_key("context", key), i);
     if (!(*arr)[i].is_object()) return invalid(w, "must be an object");
     if (auto e = f((*arr)[i], w)) return e;
+  }
+  return std::nullopt;
+}
+
+// Teams become robot-like entries whose state follows from their members':
+// the pose of the formation centre (the leader's pose less its slot), available
+// when every member is, busy when any member is. What rests in a container the
+// team carries rides on the team.
+std::optional<Error> load_teams(const json& ctx, World& w) {
+  const json* teams = nullptr;
+  if (auto e = detail::get_array(ctx, "context", "teams", teams, false)) return e;
+  if (teams == nullptr) return std::nullopt;
+  for (std::size_t i = 0; i < teams->size(); ++i) {
+    const std::string where = at_index("context.teams", i);
+    auto team = load_robot((*teams)[i], where, false);
+    if (!team) return team.error();
+    if (w.robot(team->name) != nullptr) return invalid(where, "duplicate robot or team '" + team->name + "'");
+    if (auto e = detail::get_string_list((*teams)[i], where, "members", team->members, true)) return e;
+    if (auto e = detail::get_string((*teams)[i], where, "leader", team->leader, true)) return e;
+    if (team->members.size() < 2) return invalid(at_key(where, "members"), "a team needs two or more members");
+    std::string common_step;
+    bool first = true;
+    for (const std::string& name : team->members) {
+      const RobotInfo* member = w.robot(name);
+      if (member == nullptr) return invalid(at_key(where, "members"), "'" + name + "' is not in context.robots");
+      team->available = team->available && member->available;
+      team->busy = team->busy || member->busy;
+      if (first) common_step = member->current_step;
+      else if (common_step != member->current_step) common_step.clear();
+      first = false;
+    }
+    team->current_step = common_step;
+    const RobotInfo* leader = w.robot(team->leader);
+    if (leader == nullptr || std::find(team->members.begin(), team->members.end(), team->leader) == team->members.end()) {
+      return invalid(at_key(where, "leader"), "'" + team->leader + "' is not one of the members");
+    }
+    if (leader->pose) {
+      double dx = 0.0;
+      double dy = 0.0;
+      if (auto slots = (*teams)[i].find("slots"); slots != (*teams)[i].end() && slots->is_object()) {
+        if (auto s = slots->find(team->leader); s != slots->end() && s->is_array() && s->size() == 2 &&
+                                                (*s)[0].is_number() && (*s)[1].is_number()) {
+          dx = (*s)[0].get<double>();
+          dy = (*s)[1].get<double>();
+        }
+      }
+      const double c = std::cos(leader->theta);
+      const double s = std::sin(leader->theta);
+      team->pose = Point{leader->pose->first - (c * dx - s * dy), leader->pose->second - (s * dx + c * dy)};
+      team->theta = leader->theta;
+    }
+    w.robots.push_back(std::move(*team));
+  }
+  // Objects in a container ride on what carries the container.
+  for (ObjectInfo& o : w.objects) {
+    const ObjectInfo* under = w.object(o.on);
+    if (under != nullptr && w.robot(under->on) != nullptr) {
+      o.on = under->on;
+      o.position.reset();
+    }
   }
   return std::nullopt;
 }
@@ -209,6 +273,7 @@ Expected<World> load_world(const json& ctx, bool need_primitives) {
     return std::nullopt;
   });
   if (err) return *err;
+  if (auto e = load_teams(ctx, w)) return *e;
   if (auto it = ctx.find("planner"); it != ctx.end() && it->is_object()) {
     double limit = static_cast<double>(w.node_limit);
     if (auto e = detail::get_number(*it, "context.planner", "node_limit", limit, false)) return *e;

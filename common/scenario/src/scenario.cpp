@@ -1,6 +1,7 @@
 #include "comuros/scenario/scenario.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "comuros/json_file.h"
 #include "comuros/paths.h"
@@ -176,7 +177,65 @@ Status read_rules(const json& root, const fs::path& dir, Scenario& out) {
   return {};
 }
 
+// Formation teams: members are robots of the scenario (each in one team at
+// most), their start poses are their slots, so the load starts level.
+Status read_teams(const json& root, Scenario& out) {
+  const json teams = root.value("teams", json::object());
+  if (!teams.is_object()) return invalid("scenario.teams", "must be an object keyed by team name");
+  for (const auto& [name, node] : teams.items()) {
+    const Fields fields{node, "scenario.teams." + name};
+    if (!node.is_object()) return invalid(fields.where, "must be an object (leader, members, carries)");
+    if (out.robot(name) != nullptr) return invalid(fields.where, "a team cannot have the name of a robot");
+    TeamSpec team;
+    team.name = name;
+    COMUROS_TRY(aliases, fields.strings("aliases"));
+    COMUROS_TRY(leader, fields.text("leader", ""));
+    COMUROS_TRY(carries, fields.text("carries", ""));
+    team.aliases = aliases;
+    team.leader = leader;
+    team.carries = carries;
+    const json members = node.value("members", json::object());
+    if (!members.is_object() || members.size() < 2) {
+      return invalid(fields.where + ".members", "must map two or more robots to their slot [dx, dy] (metres, formation frame)");
+    }
+    for (const auto& [robot, offset] : members.items()) {
+      const std::string where = fields.where + ".members." + robot;
+      const RobotSpec* spec = out.robot(robot);
+      if (spec == nullptr) return invalid(where, "unknown robot '" + robot + "'");
+      if (const TeamSpec* other = out.team_of(robot)) return invalid(where, robot + " is already in team " + other->name);
+      if (!offset.is_array() || offset.size() != 2 || !offset[0].is_number() || !offset[1].is_number()) {
+        return invalid(where, "must be the slot [dx, dy] in metres");
+      }
+      team.members.push_back({robot, Point{offset[0].get<double>(), offset[1].get<double>()}});
+    }
+    const TeamMember* lead = team.member(leader);
+    if (lead == nullptr) return invalid(fields.where + ".leader", "must be one of the members");
+    // Start poses must be the slots (within 5 cm) around the centre the leader implies.
+    const RobotSpec* leader_spec = out.robot(leader);
+    const double c = std::cos(leader_spec->start[2]);
+    const double s = std::sin(leader_spec->start[2]);
+    const double cx = leader_spec->start[0] - (c * lead->offset[0] - s * lead->offset[1]);
+    const double cy = leader_spec->start[1] - (s * lead->offset[0] + c * lead->offset[1]);
+    for (const TeamMember& member : team.members) {
+      const RobotSpec* spec = out.robot(member.robot);
+      const double sx = cx + c * member.offset[0] - s * member.offset[1];
+      const double sy = cy + s * member.offset[0] + c * member.offset[1];
+      if (std::hypot(spec->start[0] - sx, spec->start[1] - sy) > 0.05) {
+        return invalid("scenario.robots." + member.robot + ".start",
+                       "not at its slot in " + name + ": expected [" + std::to_string(sx) + ", " + std::to_string(sy) +
+                           "] (the leader's start and the slot offsets)");
+      }
+    }
+    auto definition = load_robot_type("formation_team");
+    if (!definition) return invalid(fields.where, definition.error().message);
+    team.type_definition = std::move(*definition);
+    out.teams.push_back(std::move(team));
+  }
+  return {};
+}
+
 Status read_world(const json& root, Scenario& out) {
+  if (Status teams = read_teams(root, out); !teams) return teams.error();
   // Bound to locals: iterating items() of a temporary would dangle.
   const json objects = root.value("objects", json::object());
   const json places = root.value("places", json::object());
@@ -194,14 +253,41 @@ Status read_world(const json& root, Scenario& out) {
     object.mass_kg = mass;
     object.position = position;
     object.on = on;
+    if (node.contains("container")) {
+      const Fields box{node["container"], fields.where + ".container"};
+      COMUROS_TRY(size, box.point("size"));
+      COMUROS_TRY(height, box.number("height_m", 0.1));
+      if (!size || !((*size)[0] > 0.0) || !((*size)[1] > 0.0)) return invalid(box.where + ".size", "must be [x, y] > 0 in metres");
+      if (!(height >= 0.0)) return invalid(box.where + ".height_m", "must be >= 0");
+      object.container_size_m = size;
+      object.container_height_m = height;
+    }
     const bool on_place = places.is_object() && places.contains(on);
+    const bool on_object = objects.contains(on) && on != name;
     if ((on == "floor" || on_place) && !position) {
       return invalid(fields.where + ".position", "needed for an object on the floor or on a place");
     }
-    if (on != "floor" && !on_place && out.robot(on) == nullptr) {
-      return invalid(fields.where + ".on", "'" + on + "' is neither floor, a place nor a robot of this scenario");
+    if (on != "floor" && !on_place && !on_object && out.robot(on) == nullptr && out.team(on) == nullptr) {
+      return invalid(fields.where + ".on", "'" + on + "' is neither floor, a place, a robot, a team nor a container object of this scenario");
     }
     out.objects.push_back(std::move(object));
+  }
+  for (const ObjectSpec& object : out.objects) {
+    const ObjectSpec* under = out.object(object.on);
+    if (under != nullptr && !under->container_size_m) {
+      return invalid("scenario.objects." + object.name + ".on", "'" + object.on + "' is an object but not a container (give it \"container\": {\"size\": [x, y]})");
+    }
+    if (under != nullptr && out.object(under->on) != nullptr) {
+      return invalid("scenario.objects." + object.name + ".on", "containers inside containers are not supported");
+    }
+  }
+  for (const TeamSpec& team : out.teams) {
+    if (team.carries.empty()) continue;
+    const ObjectSpec* load = out.object(team.carries);
+    if (load == nullptr) return invalid("scenario.teams." + team.name + ".carries", "unknown object '" + team.carries + "'");
+    if (load->on != team.name) {
+      return invalid("scenario.objects." + team.carries + ".on", "must be '" + team.name + "': the team carries it");
+    }
   }
   for (const auto& [name, node] : places.items()) {
     const Fields fields{node, "scenario.places." + name};
@@ -225,7 +311,14 @@ Status read_world(const json& root, Scenario& out) {
     disruption.object = object;
     disruption.action = action;
     if (out.object(object) == nullptr) return invalid(fields.where + ".object", "unknown object '" + object + "'");
-    if (action != "drop") return invalid(fields.where + ".action", "'" + action + "': supported: drop");
+    if (action == "deflect") {
+      COMUROS_TRY(offset, fields.point("offset"));
+      if (!offset) return invalid(fields.where + ".offset", "missing: [dx, dy] in metres the push lands off its target");
+      disruption.offset = *offset;
+      out.disruptions.push_back(std::move(disruption));
+      continue;
+    }
+    if (action != "drop") return invalid(fields.where + ".action", "'" + action + "': supported: drop, deflect");
     const json when = node.value("when", json::object());
     const Fields trigger{when, fields.where + ".when"};
     COMUROS_TRY(robot, trigger.text("robot", ""));
@@ -255,11 +348,24 @@ Status read_demo_and_success(const json& root, Scenario& out) {
     COMUROS_TRY(source, fields.text("source", "user"));
     COMUROS_TRY(wait_for, fields.text("wait_for", ""));
     COMUROS_TRY(delay, fields.number("delay_s", 0.0));
-    if (say.empty() == event.empty()) return invalid(fields.where, "give exactly one of say (the user's words) or event");
+    COMUROS_TRY(human, fields.text("human", ""));
+    if (static_cast<int>(!say.empty()) + static_cast<int>(!event.empty()) + static_cast<int>(!human.empty()) != 1) {
+      return invalid(fields.where, "give exactly one of say (the user's words), event, or human (the person's help)");
+    }
+    if (!human.empty()) {
+      const Fields puts{node.value("puts", json::object()), fields.where + ".puts"};
+      COMUROS_TRY(object, puts.text("object", ""));
+      COMUROS_TRY(on, puts.text("on", ""));
+      if (out.object(object) == nullptr) return invalid(puts.where + ".object", "unknown object '" + object + "'");
+      if (on.empty()) return invalid(puts.where + ".on", "missing: where the person puts it (a container, team, robot or place)");
+      step.human = human;
+      step.puts_object = object;
+      step.puts_on = on;
+    }
     if (!wait_for.empty() && wait_for != "goal_started" && wait_for != "goal_completed") {
       return invalid(fields.where + ".wait_for", "'" + wait_for + "': use goal_started, goal_completed or omit");
     }
-    if (!event.empty() && !wait_for.empty()) return invalid(fields.where + ".wait_for", "an event step has no goal to wait for");
+    if (say.empty() && !wait_for.empty()) return invalid(fields.where + ".wait_for", "only a said command has a goal to wait for");
     if (node.contains("after")) {
       const Fields after{node["after"], fields.where + ".after"};
       COMUROS_TRY(robot, after.text("robot", ""));
@@ -314,10 +420,19 @@ Status read_demo_and_success(const json& root, Scenario& out) {
     check.entity = entity;
     check.point = point;
     check.tolerance_m = tolerance;
-    if (check.kind != "object_on" && check.kind != "robot_near") return invalid(where, "unknown check '" + check.kind + "'");
+    if (check.kind != "object_on" && check.kind != "robot_near" && check.kind != "object_near") {
+      return invalid(where, "unknown check '" + check.kind + "' (object_on, robot_near, object_near)");
+    }
+    if (check.kind == "object_near") {
+      if (out.object(object) == nullptr) return invalid(fields.where + ".object", "unknown object '" + object + "'");
+      if (!point && entity.empty()) return invalid(fields.where, "give point [x, y] or entity");
+      out.success.push_back(std::move(check));
+      continue;
+    }
     const bool place_support = check.kind == "object_on" && std::any_of(out.places.begin(), out.places.end(),
                                                                         [&](const PlaceSpec& p) { return p.name == robot; });
-    if (out.robot(robot) == nullptr && !place_support) {
+    const bool other_support = check.kind == "object_on" && (out.team(robot) != nullptr || out.object(robot) != nullptr);
+    if (out.robot(robot) == nullptr && !place_support && !other_support) {
       return invalid(fields.where + ".robot", "unknown robot '" + robot + "'" +
                                                   (check.kind == "object_on" ? " (or place)" : ""));
     }
@@ -341,6 +456,27 @@ bool RobotSpec::flag(const std::string& key) const {
 const RobotSpec* Scenario::robot(const std::string& robot_name) const {
   for (const RobotSpec& spec : robots) {
     if (spec.name == robot_name) return &spec;
+  }
+  return nullptr;
+}
+
+const TeamSpec* Scenario::team(const std::string& team_name) const {
+  for (const TeamSpec& spec : teams) {
+    if (spec.name == team_name) return &spec;
+  }
+  return nullptr;
+}
+
+const TeamSpec* Scenario::team_of(const std::string& robot_name) const {
+  for (const TeamSpec& spec : teams) {
+    if (spec.member(robot_name) != nullptr) return &spec;
+  }
+  return nullptr;
+}
+
+const TeamMember* TeamSpec::member(const std::string& robot_name) const {
+  for (const TeamMember& m : members) {
+    if (m.robot == robot_name) return &m;
   }
   return nullptr;
 }
@@ -460,8 +596,35 @@ json objects_json(const Scenario& scenario) {
     json position = object.position ? json::array({(*object.position)[0], (*object.position)[1]}) : json(nullptr);
     objects.push_back({{"name", object.name}, {"aliases", object.aliases}, {"color", object.color},
                        {"mass_kg", object.mass_kg}, {"position", position}, {"on", object.on}});
+    if (object.container_size_m) {
+      objects.back()["container"] = {{"size", {(*object.container_size_m)[0], (*object.container_size_m)[1]}},
+                                     {"height_m", object.container_height_m}};
+    }
   }
   return objects;
+}
+
+json teams_json(const Scenario& scenario) {
+  json teams = json::array();
+  for (const TeamSpec& team : scenario.teams) {
+    json members = json::array();
+    json slots = json::object();
+    for (const TeamMember& m : team.members) {
+      members.push_back(m.robot);
+      slots[m.robot] = {m.offset[0], m.offset[1]};
+    }
+    teams.push_back({{"name", team.name},
+                     {"type", "formation_team"},
+                     {"aliases", team.aliases},
+                     {"members", members},
+                     {"leader", team.leader},
+                     {"slots", slots},
+                     {"carries", team.carries},
+                     {"capabilities", team.type_definition.value("description", std::string())},
+                     {"properties", team.type_definition.value("properties", json::object())},
+                     {"primitives", team.type_definition["primitives"]}});
+  }
+  return teams;
 }
 
 json places_json(const Scenario& scenario) {

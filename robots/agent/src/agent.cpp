@@ -185,6 +185,7 @@ void AgentCore::execute_task(Command& command) {
   CommandRequest request;
   request.task = task;
   request.resume = !assignment.resumes().empty();
+  request.team_step = !assignment.team_id().empty();
   request.progress = [&](const std::string& what) { publish_status(assignment, TASK_IN_PROGRESS, what); };
   if (request.resume) {
     const auto interrupted = runner_.interrupted_call();

@@ -11,14 +11,15 @@ CommandOutcome run_command(const RobotProfile& robot, const nlohmann::json& worl
     if (request.progress) request.progress(what);
   };
   std::string previous_error;
+  const RobotProfile& author = request.team_step && robot.team ? *robot.team : robot;
   for (int attempt = 0; attempt < 2; ++attempt) {
     if (cancel.load()) {
       outcome.state = TASK_INTERRUPTED;
       outcome.detail = "stopped before the program ran";
       return outcome;
     }
-    auto reply = llm.generate(build_messages(robot, world, request.task, previous_error),
-                              build_context(robot, world, request.task, previous_error));
+    auto reply = llm.generate(build_messages(author, world, request.task, previous_error),
+                              build_context(author, world, request.task, previous_error));
     if (cancel.load()) {
       outcome.state = TASK_INTERRUPTED;
       outcome.detail = "stopped before the program ran";

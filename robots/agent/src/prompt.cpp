@@ -29,12 +29,26 @@ Expected<RobotProfile> make_profile(const scenario::Scenario& scenario, const st
     return make_error(ErrorCode::kInvalidArgument, "robot type " + spec->type + ": " + primitives.error().message);
   }
   profile.primitives = std::move(*primitives);
+  if (const scenario::TeamSpec* team = scenario.team_of(robot)) {
+    auto shared = std::make_shared<RobotProfile>();
+    shared->name = team->name;
+    shared->type = "formation_team";
+    shared->aliases = team->aliases;
+    shared->description = team->type_definition.value("description", std::string());
+    shared->primitives_json = team->type_definition["primitives"];
+    auto team_primitives = parse_primitives(shared->primitives_json);
+    if (!team_primitives) return make_error(ErrorCode::kInvalidArgument, "formation_team: " + team_primitives.error().message);
+    shared->primitives = std::move(*team_primitives);
+    shared->member = robot;
+    profile.team = std::move(shared);
+  }
   return profile;
 }
 
 json world_context(const scenario::Scenario& scenario) {
   json robots = json::array();
   for (const auto& robot : scenario.robots) robots.push_back({{"name", robot.name}, {"aliases", robot.aliases}});
+  for (const auto& team : scenario.teams) robots.push_back({{"name", team.name}, {"aliases", team.aliases}});
   return {{"objects", scenario::objects_json(scenario)}, {"places", scenario::places_json(scenario)}, {"robots", robots}};
 }
 
@@ -61,6 +75,10 @@ std::string names_line(const json& entries) {
 
 std::string system_prompt(const RobotProfile& robot, const json& world) {
   std::string prompt = "You write the program for robot \"" + robot.name + "\" (type " + robot.type + ").";
+  if (!robot.member.empty()) {
+    prompt = "You write the program for the formation team \"" + robot.name + "\"; robot \"" + robot.member +
+             "\" runs it as a member, together with the other members (its driver keeps its slot).";
+  }
   if (!robot.description.empty()) prompt += " " + robot.description;
   prompt += "\n\nThe program is Lua 5.4 and may call only these robot functions:\n";
   for (const Primitive& primitive : robot.primitives) {

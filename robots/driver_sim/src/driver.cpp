@@ -10,6 +10,7 @@
 
 #include "comuros/clock.h"
 #include "comuros/text.h"
+#include "number_text.h"
 
 namespace comuros::driver_sim {
 
@@ -51,6 +52,9 @@ const std::vector<Signature>& signatures() {
       {"take_slot", {{"leader", Param::kName}, {"dx", Param::kNumber}, {"dy", Param::kNumber}}},
       {"follow_in_formation",
        {{"leader", Param::kName}, {"dx", Param::kNumber}, {"dy", Param::kNumber}, {"seconds", Param::kNumber}}},
+      {"formation_go_to", {{"target", Param::kTarget}}},
+      {"formation_carry_to", {{"object", Param::kName}, {"target", Param::kTarget}}},
+      {"push_into", {{"object", Param::kName}, {"into", Param::kName}}},
   };
   return table;
 }
@@ -73,14 +77,6 @@ std::string signature_text(const Signature& s) {
   return out + ")";
 }
 
-std::string fmt(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.2f", v);
-  return buffer;
-}
-
-std::string point_text(double x, double y) { return "(" + fmt(x) + ", " + fmt(y) + ")"; }
-
 std::string normalise(const std::string& name) {
   std::string out = text::lower(text::trim(name));
   std::replace(out.begin(), out.end(), ' ', '_');
@@ -89,28 +85,6 @@ std::string normalise(const std::string& name) {
   return out;
 }
 
-Arg point_arg(const std::string& name, double x, double y) {
-  Arg a;
-  a.name(name);
-  a.kind(ARG_POINT);
-  a.x(x);
-  a.y(y);
-  return a;
-}
-Arg number_arg(const std::string& name, double v) {
-  Arg a;
-  a.name(name);
-  a.kind(ARG_NUMBER);
-  a.number(v);
-  return a;
-}
-Arg string_arg(const std::string& name, const std::string& v) {
-  Arg a;
-  a.name(name);
-  a.kind(ARG_STRING);
-  a.text(v);
-  return a;
-}
 
 std::string where_is(const EntityState& object) {
   const std::string& s = object.support();
@@ -189,6 +163,12 @@ Driver::Driver(const scenario::Scenario& scenario, const std::string& robot, Wor
   const scenario::RobotSpec* spec = scenario_.robot(robot_);
   if (spec == nullptr) throw std::invalid_argument("robot '" + robot_ + "' is not in scenario " + scenario_.name);
   caps_ = Capabilities::from_spec(*spec);
+  team_ = scenario_.team_of(robot_);
+  if (team_ != nullptr) {
+    auto geometry = formation::Geometry::from(*team_);
+    if (!geometry) throw std::invalid_argument(geometry.error().message);
+    geometry_ = std::move(*geometry);
+  }
   worker_ = std::thread([this] { worker(); });
   feedback_thread_ = std::thread([this] { feedback_loop(); });
 }
@@ -535,6 +515,9 @@ DriverResult Driver::run_primitive(const std::string& primitive, const std::vect
   if (primitive == "look") return find(values[0].name);
   if (primitive == "describe") return describe();
   if (primitive == "take_slot") return take_slot(values[0].name, values[1].number, values[2].number);
+  if (primitive == "formation_go_to") return formation_move(values[0], "", goal_id);
+  if (primitive == "formation_carry_to") return formation_move(values[1], values[0].name, goal_id);
+  if (primitive == "push_into") return push_into(values[0].name, values[1].name);
   if (primitive == "follow_in_formation") {
     return follow(values[0].name, values[1].number, values[2].number, values[3].number);
   }

@@ -43,6 +43,20 @@ const scenario::RobotSpec& robot_spec(const scenario::Scenario& scenario, const 
   return *spec;
 }
 
+class DdsFormationPort : public FormationPort {
+ public:
+  explicit DdsFormationPort(dds::Participant& participant)
+      : writer_(participant, topics::kFormationState),
+        reader_(participant, topics::kFormationState, [this](const FormationState& state) { update(state); }) {}
+  void publish(const FormationState& state) override {
+    if (Status s = writer_.write(state); !s) spdlog::warn("{}", s.error().message);
+  }
+
+ private:
+  dds::Writer<FormationState> writer_;
+  dds::Reader<FormationState> reader_;
+};
+
 }  // namespace
 
 struct DriverNode::Impl {
@@ -51,6 +65,7 @@ struct DriverNode::Impl {
   Impl(dds::Participant& participant, const scenario::Scenario& scenario, const std::string& robot_name,
        NodeOptions options)
       : robot(robot_spec(scenario, robot_name).name),
+        team(scenario.team_of(robot) != nullptr ? scenario.team_of(robot)->name : ""),
         port(participant, robot),
         feedback_writer(participant, topics::kDriverFeedback),
         state_writer(participant, topics::kDriverState),
@@ -63,6 +78,15 @@ struct DriverNode::Impl {
                                         })) {
     const scenario::RobotSpec& spec = robot_spec(scenario, robot);
     const bool camera = options.perception && options.perception->config.mode == perception::Mode::kCamera;
+    if (!team.empty()) {
+      formation_port = std::make_unique<DdsFormationPort>(participant);
+      driver->attach_formation(*formation_port);
+    }
+    if (camera) driver->attach_camera(perception::Observer(options.perception->scene, options.perception->config, robot));
+    driver->set_event_sink([this](const RawEvent& event) {
+      spdlog::info("{}: event {}", robot, event.text());
+      if (Status s = event_writer.write(event); !s) spdlog::warn("{}", s.error().message);
+    });
     if (spec.watch && camera) {
       std::optional<perception::FrameWriter> frames;
       if (!options.frames_dir.empty()) {
@@ -130,7 +154,7 @@ struct DriverNode::Impl {
       lock.unlock();
       if (auto world = port.latest()) {
         const auto& caps = driver->capabilities();
-        if (auto state = make_driver_state(*world, robot, caps.has_posture, caps.has_arm, level)) {
+        if (auto state = make_driver_state(*world, robot, caps.has_posture, caps.has_arm, level, team)) {
           if (Status s = state_writer.write(*state); !s) spdlog::warn("{}", s.error().message);
         }
       }
@@ -156,10 +180,12 @@ struct DriverNode::Impl {
   }
 
   std::string robot;
+  std::string team;  // the formation team the robot belongs to, or ""
   DdsWorldPort port;
   dds::Writer<DriverFeedback> feedback_writer;
   dds::Writer<DriverState> state_writer;
   dds::Writer<RawEvent> event_writer;
+  std::unique_ptr<DdsFormationPort> formation_port;  // team members only; outlives the driver
   std::unique_ptr<Driver> driver;
   std::optional<FallWatcher> watcher;           // ground truth; reader thread only
   std::optional<CameraWatcher> camera_watcher;  // camera perception; reader thread only

@@ -40,7 +40,7 @@ void Battery::update(double x, double y) {
 double Battery::level() const { return std::clamp(1.0 - distance_m_ * per_metre_, 0.0, 1.0); }
 
 std::optional<DriverState> make_driver_state(const WorldState& world, const std::string& robot, bool has_posture,
-                                             bool has_arm, double battery) {
+                                             bool has_arm, double battery, const std::string& team) {
   const EntityState* self = find_entity(world, robot);
   if (self == nullptr) return std::nullopt;
   DriverState out;
@@ -62,9 +62,15 @@ std::optional<DriverState> make_driver_state(const WorldState& world, const std:
     }
   }
   bool holding = false;
+  auto rides_on_me = [&](const std::string& support) { return support == robot || (!team.empty() && support == team); };
   for (const EntityState& entity : world.entities()) {
     if (entity.kind() != "object") continue;
-    if (entity.support() == robot) out.carrying().push_back(entity.name());
+    if (rides_on_me(entity.support())) out.carrying().push_back(entity.name());
+    // In a container that rides on me.
+    if (const EntityState* under = find_entity(world, entity.support());
+        under != nullptr && under->kind() == "object" && rides_on_me(under->support())) {
+      out.carrying().push_back(entity.name());
+    }
     if (entity.support() == "held:" + robot) {
       out.holding().push_back(entity.name());
       holding = true;

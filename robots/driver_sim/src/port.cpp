@@ -1,4 +1,5 @@
 #include "comuros/driver_sim/port.h"
+#include "comuros/driver_sim/formation_port.h"
 
 namespace comuros::driver_sim {
 
@@ -27,6 +28,22 @@ const EntityState* find_entity(const WorldState& state, const std::string& name)
     if (entity.name() == name) return &entity;
   }
   return nullptr;
+}
+
+}  // namespace comuros::driver_sim
+
+namespace comuros::driver_sim {
+
+void FormationPort::update(const FormationState& state) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  states_[{state.team(), state.robot()}] = state;
+}
+
+std::optional<FormationState> FormationPort::latest(const std::string& team, const std::string& robot) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto found = states_.find({team, robot});
+  if (found == states_.end()) return std::nullopt;
+  return found->second;
 }
 
 }  // namespace comuros::driver_sim

@@ -66,7 +66,7 @@ std::vector<Surface> surfaces(const Scene& scene, const WorldState& world, const
                      [&fixture, margin](double px, double py) { return fixture.contains(px, py, margin); }});
     } else if (fixture.kind == FixtureKind::kContainer) {
       // Inside: the centre within the walls (the object may lean on a wall).
-      out.push_back({0.0, "inside", fixture.name,
+      out.push_back({fixture.base_z_m, "inside", fixture.name,
                      [&fixture](double px, double py) { return fixture.contains(px, py, 0.0); }});
     }
   }

@@ -52,8 +52,9 @@ std::optional<Frame> Observer::observe(const WorldState& world, unsigned index) 
   options.occluders = config_.noise.occluders;
   Frame frame;
   frame.sim_time = world.sim_time();
-  frame.image = render(scene_, world, robot_, camera, options);
-  frame.detections = localize(find_blobs(frame.image, config_.detector, colors_), camera, scene_, world, robot_,
+  const Scene scene = scene_.at(world);
+  frame.image = render(scene, world, robot_, camera, options);
+  frame.detections = localize(find_blobs(frame.image, config_.detector, colors_), camera, scene, world, robot_,
                               config_.object_size_m);
 
   // Association: each detection to the unclaimed object of its colour nearest on the map.

@@ -182,7 +182,7 @@ cv::Mat render(const Scene& scene, const WorldState& world, const std::string& s
     } else if (fixture.kind == FixtureKind::kArea) {
       outline_rectangle(frame, camera, rectangle(fixture.x, fixture.y, fixture.size_x_m, fixture.size_y_m, 0.0), 1);
     } else if (fixture.kind == FixtureKind::kContainer) {
-      fill_polygon(frame, camera, rectangle(fixture.x, fixture.y, fixture.size_x_m, fixture.size_y_m, 0.001),
+      fill_polygon(frame, camera, rectangle(fixture.x, fixture.y, fixture.size_x_m, fixture.size_y_m, fixture.base_z_m + 0.001),
                    scenery::kContainerInside);
     }
   }
@@ -206,6 +206,7 @@ cv::Mat render(const Scene& scene, const WorldState& world, const std::string& s
   }
   for (const EntityState& entity : world.entities()) {
     if (entity.kind() != "object" || entity.support() == "held:" + self) continue;
+    if (const Fixture* drawn = scene.fixture(entity.name()); drawn != nullptr && !drawn->follows.empty()) continue;
     const std::string& support = entity.support();
     const std::string owner = support.rfind("held:", 0) == 0 ? support.substr(5) : support;
     Group* home = nullptr;

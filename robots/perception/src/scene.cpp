@@ -93,6 +93,20 @@ const ObjectLook* Scene::object(const std::string& name) const {
   return nullptr;
 }
 
+Scene Scene::at(const WorldState& world) const {
+  Scene placed = *this;
+  for (Fixture& fixture : placed.fixtures) {
+    if (fixture.follows.empty()) continue;
+    for (const EntityState& entity : world.entities()) {
+      if (entity.name() != fixture.follows) continue;
+      fixture.x = entity.x();
+      fixture.y = entity.y();
+      fixture.base_z_m = entity.z();
+    }
+  }
+  return placed;
+}
+
 Expected<Scene> make_scene(const scenario::Scenario& scenario, const json& scenario_root, const std::string& where,
                            double object_size_m) {
   Scene scene;
@@ -101,6 +115,21 @@ Expected<Scene> make_scene(const scenario::Scenario& scenario, const json& scena
     if (!spec.color.empty() && find_color(spec.color) == nullptr) {
       return invalid(where + ": objects." + spec.name + ".color",
                      "'" + spec.color + "' is not a colour the simulated camera knows (" + palette_names() + ")");
+    }
+    if (spec.container_size_m) {  // a box: seen as an open container, not as an object
+      Fixture box;
+      box.name = spec.name;
+      box.kind = FixtureKind::kContainer;
+      box.size_x_m = (*spec.container_size_m)[0];
+      box.size_y_m = (*spec.container_size_m)[1];
+      box.height_m = spec.container_height_m;
+      box.follows = spec.name;
+      if (spec.position) {
+        box.x = (*spec.position)[0];
+        box.y = (*spec.position)[1];
+      }
+      scene.fixtures.push_back(box);
+      continue;
     }
     scene.objects.push_back({spec.name, spec.color, object_size_m});
   }

@@ -44,6 +44,7 @@ Command to_command(const WorldCommand& request) {
   command.x = request.x();
   command.y = request.y();
   command.stop_distance = request.stop_distance();
+  command.speed_mps = request.speed_mps();
   command.object = request.object();
   command.target = request.target();
   command.posture = request.posture();

@@ -81,17 +81,32 @@ World::World(const scenario::Scenario& scenario) : name_(scenario.name) {
     }
     robots_.push_back(std::move(robot));
   }
+  for (const scenario::TeamSpec& spec : scenario.teams) {
+    Team team;
+    team.name = spec.name;
+    team.leader = spec.leader;
+    for (const scenario::TeamMember& member : spec.members) {
+      team.members.emplace_back(member.robot, Eigen::Vector2d{member.offset[0], member.offset[1]});
+    }
+    const nlohmann::json properties = spec.type_definition.value("properties", nlohmann::json::object());
+    team.carrier_height = properties.value("carrier_height_m", team.carrier_height);
+    team.break_distance = properties.value("break_distance_m", team.break_distance);
+    teams_.push_back(std::move(team));
+  }
   for (const scenario::ObjectSpec& spec : scenario.objects) {
     Object object;
     object.name = spec.name;
     object.support = spec.on.empty() ? "floor" : spec.on;
     if (spec.position) object.position = {(*spec.position)[0], (*spec.position)[1]};
+    if (spec.container_size_m) object.container_size = Eigen::Vector2d{(*spec.container_size_m)[0], (*spec.container_size_m)[1]};
+    object.container_height = spec.container_height_m;
     objects_.push_back(std::move(object));
   }
   for (const scenario::PlaceSpec& spec : scenario.places) {
     places_.push_back(Place{spec.name, {spec.position[0], spec.position[1]}});
   }
   for (const scenario::DisruptionSpec& spec : scenario.disruptions) disruptions_.push_back(Disruption{spec, false});
+  update_teams();
   update_carried();
 }
 
@@ -99,6 +114,10 @@ World::World(const scenario::Scenario& scenario) : name_(scenario.name) {
 // Commands
 
 void World::command(const Command& command, Completion done) {
+  if (command.robot == "human" && find_robot("human") == nullptr && command.op == Op::kPlaceOn) {
+    human_place(command, std::move(done));
+    return;
+  }
   Robot* robot = find_robot(command.robot);
   if (robot == nullptr) {
     finish_now(done, OpResult::failure("unknown robot '" + command.robot + "'"));
@@ -163,6 +182,43 @@ void World::move_to(Robot& robot, const Command& command, Completion done) {
   robot.done = std::move(done);
   robot.target = target;
   robot.stop_distance = stop;
+  robot.speed_limit = std::isfinite(command.speed_mps) ? std::max(0.0, command.speed_mps) : 0.0;
+}
+
+void World::human_place(const Command& command, Completion done) {
+  Object* object = find_object(command.object);
+  if (object == nullptr) {
+    finish_now(done, OpResult::failure("unknown object '" + command.object + "'"));
+    return;
+  }
+  const std::string& target = command.target;
+  if (target == object->name) {
+    finish_now(done, OpResult::failure("an object cannot be put into itself"));
+    return;
+  }
+  const Object* container = find_object(target);
+  if (container != nullptr && !container->container_size) {
+    finish_now(done, OpResult::failure(target + " is not a container"));
+    return;
+  }
+  if (container == nullptr && find_team(target) == nullptr && find_robot(target) == nullptr && find_place(target) == nullptr) {
+    finish_now(done, OpResult::failure("unknown target '" + target + "'"));
+    return;
+  }
+  for (Robot& robot : robots_) {
+    if (robot.holding == object->name) robot.holding.clear();
+  }
+  object->support = target;
+  if (const Place* place = find_place(target)) object->position = place->position;
+  // Onto a team or robot that carries a box: into the box.
+  if (container == nullptr) {
+    for (const Object& box : objects_) {
+      if (box.container_size && box.support == target && box.name != object->name) object->support = box.name;
+    }
+  }
+  update_carried();
+  notes_.push_back("a person put " + object->name + " on " + target + " (t=" + format_m(sim_time_) + " s)");
+  finish_now(done, OpResult::success());
 }
 
 void World::set_posture(Robot& robot, const Command& command, Completion done) {
@@ -247,6 +303,15 @@ void World::push(Robot& robot, const Command& command, Completion done) {
   robot.done = std::move(done);
   robot.object = command.object;
   robot.target = target;
+  for (Disruption& disruption : disruptions_) {
+    if (disruption.fired || disruption.spec.action != "deflect" || disruption.spec.object != command.object) continue;
+    robot.target += Eigen::Vector2d{disruption.spec.offset[0], disruption.spec.offset[1]};
+    disruption.fired = true;
+    fired_.push_back(disruption.spec.id);
+    notes_.push_back("disruption " + disruption.spec.id + ": the push of " + command.object + " is deflected to " +
+                     point_text(robot.target) + " (t=" + format_m(sim_time_) + " s)");
+    break;
+  }
 }
 
 std::optional<std::string> World::push_problem(const Robot& robot, const std::string& object_name,
@@ -287,7 +352,12 @@ void World::step_push(Robot& robot, double dt) {
   const double advance = std::min(robot.params.push_speed_mps * dt, distance);
   if (distance > kEpsilon) object->position += delta / distance * advance;
   object->support = "floor";
-  if (distance - advance <= kEpsilon) finish(robot, OpResult::success());
+  if (distance - advance <= kEpsilon) {
+    // Pushed off its support: it drops into a box under it, or onto the floor.
+    if (const Object* box = container_at(object->position, object->name)) object->support = box->name;
+    update_carried();
+    finish(robot, OpResult::success());
+  }
 }
 
 OpResult World::look(const Robot& robot) const {
@@ -382,7 +452,8 @@ void World::step(double dt) {
       const double distance = delta.norm();
       const double remaining = distance - robot.stop_distance;
       if (distance > kEpsilon && !robot.params.holonomic) robot.theta = std::atan2(delta.y(), delta.x());
-      const double advance = std::min(robot.params.speed_mps * dt, std::max(0.0, remaining));
+      const double speed = robot.speed_limit > 0.0 ? std::min(robot.speed_limit, robot.params.speed_mps) : robot.params.speed_mps;
+      const double advance = std::min(speed * dt, std::max(0.0, remaining));
       if (distance > kEpsilon) robot.position += delta / distance * advance;
       if (remaining - advance <= kEpsilon) finish(robot, OpResult::success());
     } else if (robot.activity == Activity::kPush) {
@@ -392,6 +463,7 @@ void World::step(double dt) {
       if (robot.remaining_s <= kEpsilon) complete_timed(robot);
     }
   }
+  update_teams();
   update_carried();
   check_disruptions();
 }
@@ -440,9 +512,82 @@ void World::complete_timed(Robot& robot) {
   }
 }
 
+void World::update_teams() {
+  for (Team& team : teams_) {
+    const Robot* leader = find_robot(team.leader);
+    if (leader == nullptr) continue;
+    team.theta = leader->theta;
+    const Eigen::Rotation2Dd frame(team.theta);
+    // The load rests on every member: its centre is the mean of what each slot implies.
+    Eigen::Vector2d sum{0.0, 0.0};
+    for (const auto& [name, offset] : team.members) {
+      if (const Robot* member = find_robot(name)) sum += member->position - frame * offset;
+    }
+    team.centre = sum / static_cast<double>(team.members.size());
+    double worst = 0.0;
+    std::string culprit;
+    for (const auto& [name, offset] : team.members) {
+      const Robot* member = find_robot(name);
+      if (member == nullptr) continue;
+      const double off = (member->position - (team.centre + frame * offset)).norm();
+      if (off > worst) {
+        worst = off;
+        culprit = name;
+      }
+    }
+    if (worst <= team.break_distance) continue;
+    for (Object& object : objects_) {
+      if (object.support != team.name) continue;
+      object.support = "floor";
+      object.position = team.centre;
+      object.z = 0.0;
+      notes_.push_back("the formation " + team.name + " broke (" + culprit + " " + format_m(worst) +
+                       " m off its slot): " + object.name + " fell to the floor at " + point_text(team.centre) +
+                       " (t=" + format_m(sim_time_) + " s)");
+    }
+  }
+}
+
+const World::Object* World::container_at(const Eigen::Vector2d& point, const std::string& except) const {
+  for (const Object& box : objects_) {
+    if (!box.container_size || box.name == except) continue;
+    const Team* team = find_team(box.support);
+    const Robot* carrier = find_robot(box.support);
+    const double theta = team != nullptr ? team->theta : carrier != nullptr ? carrier->theta : 0.0;
+    const Eigen::Vector2d local = Eigen::Rotation2Dd(-theta) * (point - box.position);
+    if (std::abs(local.x()) <= box.container_size->x() / 2.0 + kEpsilon &&
+        std::abs(local.y()) <= box.container_size->y() / 2.0 + kEpsilon) {
+      return &box;
+    }
+  }
+  return nullptr;
+}
+
+const World::Team* World::find_team(const std::string& team_name) const {
+  for (const Team& team : teams_) {
+    if (team.name == team_name) return &team;
+  }
+  return nullptr;
+}
+
 void World::update_carried() {
+  // Containers first, so what lies in them follows them in the same update.
+  std::vector<Object*> order;
   for (Object& object : objects_) {
-    if (const Robot* carrier = find_robot(object.support)) {
+    if (object.container_size) order.push_back(&object);
+  }
+  for (Object& object : objects_) {
+    if (!object.container_size) order.push_back(&object);
+  }
+  for (Object* load : order) {
+    Object& object = *load;
+    if (const Team* team = find_team(object.support)) {
+      object.position = team->centre;
+      object.z = team->carrier_height;
+    } else if (const Object* box = find_object(object.support); box != nullptr && box != &object) {
+      object.position = box->position;
+      object.z = box->z + 0.02;
+    } else if (const Robot* carrier = find_robot(object.support)) {
       object.position = carrier->position;
       object.z = carrier_height(*carrier);
     } else if (object.support.rfind("held:", 0) == 0) {
@@ -535,6 +680,14 @@ std::vector<Entity> World::entities() const {
   }
   for (const Place& place : places_) {
     out.push_back(Entity{place.name, "place", place.position.x(), place.position.y(), 0.0, 0.0, "floor", "", false});
+  }
+  for (const Team& team : teams_) {
+    bool moving = false;
+    for (const auto& [name, offset] : team.members) {
+      const Robot* member = find_robot(name);
+      moving = moving || (member != nullptr && member->activity == Activity::kMoving);
+    }
+    out.push_back(Entity{team.name, "team", team.centre.x(), team.centre.y(), team.carrier_height, team.theta, "floor", "", moving});
   }
   return out;
 }

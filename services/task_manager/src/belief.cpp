@@ -86,7 +86,9 @@ json Belief::objects_json() const {
     for (const auto& [robot, state] : robots_) {
       for (const std::string& carried : state.carrying()) {
         if (carried == name) {
-          object["on"] = robot;
+          // Members of a formation report the team's load: it rides on the team.
+          const scenario::TeamSpec* team = scenario_.team_of(robot);
+          object["on"] = team != nullptr ? team->name : robot;
           object["position"] = nullptr;
           located = true;
         }

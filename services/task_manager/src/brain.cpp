@@ -252,6 +252,7 @@ void Brain::handle_pending_inputs() {
 
 void Brain::on_tick() {
   handle_pending_inputs();
+  handle_due_failures(false);
   resend_unacknowledged();
 }
 
@@ -344,10 +345,14 @@ void Brain::handle_event(const journal::Event& event) {
     say("Event from " + event.source() + " (\"" + event.text() + "\") is not relevant to the active tasks (" +
             event.reason() + "); nothing changes.",
         event.id());
-  } else if (!mission_.has_goals() || mission_.all_goals_finished()) {
+  } else if (!mission_.has_goals() || (mission_.all_goals_finished() && settling_.empty())) {
     say("Event from " + event.source() + " noted; no task is active, so nothing changes.", event.id());
   } else {
-    plan("", events_json(event), event.id(), true);
+    std::vector<std::string> folded;
+    json events = events_json(event);
+    for (json& failure : take_failures_json(folded)) events.push_back(std::move(failure));
+    plan("", events, event.id(), true);
+    for (const std::string& id : folded) finish(id);
   }
   finish(event.id());
 }
@@ -357,6 +362,30 @@ void Brain::handle_trigger(const journal::Trigger& trigger) {
   json events = json::array({{{"id", trigger.id()}, {"source", trigger.robot()}, {"text", trigger.text()}}});
   plan("", events, trigger.id(), true);
   finish(trigger.id());
+}
+
+json Brain::take_failures_json(std::vector<std::string>& ids) {
+  json events = json::array();
+  for (const SettlingFailure& failure : settling_) {
+    const journal::Trigger& t = failure.trigger;
+    events.push_back({{"id", t.id()}, {"source", t.robot()}, {"text", t.text()}});
+    ids.push_back(t.id());
+  }
+  settling_.clear();
+  return events;
+}
+
+void Brain::handle_due_failures(bool all) {
+  if (settling_.empty()) return;
+  const auto now = std::chrono::steady_clock::now();
+  const bool due = all || std::any_of(settling_.begin(), settling_.end(),
+                                      [&](const SettlingFailure& f) { return f.due <= now; });
+  if (!due) return;
+  // Every failure waiting now is replanned in one round: they share the same belief.
+  std::vector<std::string> ids;
+  json events = take_failures_json(ids);
+  plan("", events, ids.front(), true);
+  for (const std::string& id : ids) finish(id);
 }
 
 void Brain::on_status(const TaskStatus& status) {
@@ -374,7 +403,10 @@ void Brain::on_status(const TaskStatus& status) {
       trigger.mutable_trigger()->set_robot(status.robot());
       trigger.mutable_trigger()->set_step(step->id);
       trigger.mutable_trigger()->set_text("robot " + status.robot() + " reports: " + what);
-      if (record(trigger)) handle_trigger(trigger.trigger());
+      if (record(trigger)) {
+        if (options_.failure_settle.count() <= 0 || replaying_) handle_trigger(trigger.trigger());
+        else settling_.push_back({trigger.trigger(), std::chrono::steady_clock::now() + options_.failure_settle});
+      }
     } else {
       say(what + ". Goal " + goal + " has failed " + std::to_string(failure_replans_[goal] + 1) +
               " times; I stop retrying it. Tell me how to proceed.",

@@ -1,6 +1,7 @@
 // comuros-task-manager --scenario SPEC [--journal FILE] [--journal-sync every-record|none]
 //                      [--profile json|comuros-text] [--temperature T] [--history-turns N]
 //                      [--robot-wait SECONDS]   (hold planning until every robot reported, at most this long)
+//                      [--failure-settle SECONDS] (a failure's replan waits this long for the robot's event)
 #include <spdlog/spdlog.h>
 
 #include "comuros/scenario/scenario.h"
@@ -32,7 +33,8 @@ double number_option(const comuros::service::Args& args, const std::string& name
 int task_manager_main(int argc, char** argv) {
   using namespace comuros;
   auto args = service::Args::parse(argc, argv,
-                                   {"scenario", "temperature", "journal", "journal-sync", "profile", "history-turns", "robot-wait"});
+                                   {"scenario", "temperature", "journal", "journal-sync", "profile", "history-turns", "robot-wait",
+                                    "failure-settle"});
   if (!args) throw ConfigError(args.error().message);
   auto loaded = scenario::load(args->get("scenario", "hardware_experiment"));
   if (!loaded) throw ConfigError(loaded.error().message);
@@ -42,6 +44,8 @@ int task_manager_main(int argc, char** argv) {
       static_cast<size_t>(number_option(*args, "history-turns", 20, 1, 1000, "20"));
   options.brain.robot_discovery = std::chrono::milliseconds(
       static_cast<int64_t>(1000 * number_option(*args, "robot-wait", 10, 0, 600, "10")));
+  options.brain.failure_settle = std::chrono::milliseconds(
+      static_cast<int64_t>(1000 * number_option(*args, "failure-settle", 1.5, 0, 60, "1.5")));
   auto profile = task_manager::parse_profile(args->get("profile", "json"));
   if (!profile) throw ConfigError("--profile: " + profile.error().message);
   options.brain.profile = *profile;

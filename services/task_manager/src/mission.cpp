@@ -109,7 +109,10 @@ std::vector<std::string> Mission::ready_steps() const {
 }
 
 void Mission::mark_dispatched(const std::string& step_id) {
-  if (Step* step = find_step(step_id)) step->dispatched = true;
+  if (Step* step = find_step(step_id)) {
+    step->dispatched = true;
+    if (step->kind == STEP_HUMAN && step->state == TASK_PENDING) step->state = TASK_IN_PROGRESS;  // waiting for the person
+  }
 }
 
 bool Mission::robot_busy(const std::string& robot) const { return running_step(robot).has_value(); }

@@ -40,6 +40,7 @@ PlanningInput make_planning_input(const scenario::Scenario& scenario, const Beli
     input.intents.push_back({{"phrases", intent.phrases}, {"means", intent.means}, {"cancels_latest", intent.cancels_latest}});
   }
   input.humans = scenario.humans;
+  input.teams = scenario::teams_json(scenario);
   if (history != nullptr) {
     input.history = history->recent();
     input.history_summary = history->summary();

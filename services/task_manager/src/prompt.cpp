@@ -48,7 +48,8 @@ json planning_context(const PlanningInput& input) {
   return {{"command", input.command}, {"events", input.events}, {"robots", input.robots},
           {"objects", input.objects}, {"places", input.places}, {"goals", input.goals},
           {"steps", input.steps},     {"history", history},     {"history_summary", input.history_summary},
-          {"rules", input.scenario_rules}, {"intents", input.intents}, {"humans", input.humans}};
+          {"rules", input.scenario_rules}, {"intents", input.intents}, {"humans", input.humans},
+          {"teams", input.teams}};
 }
 
 json planning_messages(const PlanningInput& input) {
@@ -57,6 +58,11 @@ json planning_messages(const PlanningInput& input) {
   system += "\nNew goals get ids new1, new2, ...; existing goals keep their ids. Step ids are s1, s2, ...";
   std::string user;
   user += "Robots (capabilities, morphology, primitives and live state):\n" + render(input.robots) + "\n\n";
+  if (!input.teams.empty()) {
+    user += "Formation teams (a team moves as one, carrying its load; give a team's work as ONE step listing all "
+            "members as assignees, task text as for one robot, e.g. \"formation_go_to ...\" or \"carry O to T\"; what an "
+            "arm pushes into the team's box rides on the team):\n" + render(input.teams) + "\n\n";
+  }
   user += "Objects:\n" + render(input.objects) + "\n\nPlaces:\n" + render(input.places) + "\n\n";
   user += "Goals so far with status:\n" + render(input.goals) + "\n\nSteps with status:\n" + render(input.steps) + "\n\n";
   if (!input.scenario_rules.empty()) user += "Scenario rules:\n" + render(json(input.scenario_rules)) + "\n\n";

@@ -3,6 +3,8 @@
 // journal after a crash.
 #include <gtest/gtest.h>
 
+#include <thread>
+
 #include <unistd.h>
 
 #include <deque>
@@ -93,13 +95,13 @@ struct Fixture : ::testing::Test {
     std::error_code ignored;
     fs::remove(journal_path, ignored);
   }
-  void start() {
+  void start(BrainOptions options = {}) {
     brain.reset();
     journal.reset();
     auto opened = Journal::open(journal_path, JournalSync::kNone);
     ASSERT_TRUE(opened) << opened.error().message;
     journal = std::move(*opened);
-    brain = std::make_unique<Brain>(testing::hardware(), BrainOptions{}, *journal, ports);
+    brain = std::make_unique<Brain>(testing::hardware(), options, *journal, ports);
     brain->recover();
     report_robot_states();
   }
@@ -256,15 +258,42 @@ TEST_F(Fixture, RelevantEventReplansOnlyUnfinishedWork) {
   EXPECT_EQ(ports.assigned("waffle").back(), "t3:resume go to bottle");
 }
 
-TEST_F(Fixture, FailedStepTriggersAReplan) {
+TEST_F(Fixture, FailedStepTriggersAReplanOnceItsSettleTimeIsOver) {
+  BrainOptions options;
+  options.failure_settle = std::chrono::milliseconds(30);
+  start(options);
   ports.replies.push_back(plan_json("new1", "independent", {step_json("s1", "task", {"waffle"}, "go to bottle", {}, "new1")}));
   say("c1", "waffle go to the bottle");
   ports.replies.push_back(plan_json("g1", "independent", {step_json("s1", "task", {"waffle"}, "go to bottle", {}, "g1")}));
   status("t1", "waffle", TASK_FAILED, "go_to(bottle) failed: blocked");
+  brain->on_tick();
+  EXPECT_EQ(ports.requests.size(), 1u) << "the replan waits for what the robot may report with it";
+  std::this_thread::sleep_for(std::chrono::milliseconds(40));
+  brain->on_tick();
   ASSERT_EQ(ports.requests.size(), 2u) << ports.chat_dump();
   EXPECT_NE(ports.requests[1].context_json().find("go_to(bottle) failed: blocked"), std::string::npos);
   EXPECT_EQ(ports.assigned("waffle").back(), "t2:go to bottle");
   EXPECT_EQ(brain->mission().step("t1")->state, TASK_CANCELLED) << "the failed attempt is replaced";
+}
+
+TEST_F(Fixture, AFailureAndTheRobotsEventAreReplannedTogetherOnce) {
+  ports.replies.push_back(plan_json("new1", "independent", {step_json("s1", "task", {"waffle"}, "go to bottle", {}, "new1")}));
+  say("c1", "waffle go to the bottle");
+  status("t1", "waffle", TASK_FAILED, "pick(bottle) failed: it slipped");
+  ports.replies.push_back(plan_json("g1", "independent", {step_json("s1", "task", {"waffle"}, "go to bottle", {}, "g1")}));
+  ClassifiedEvent event;
+  event.id("e1");
+  event.source("waffle");
+  event.text("bottle fell on the floor");
+  event.relevant(true);
+  brain->on_event(event);
+  ASSERT_EQ(ports.requests.size(), 2u) << ports.chat_dump();
+  const json context = json::parse(ports.requests[1].context_json());
+  ASSERT_EQ(context["events"].size(), 2u) << context["events"].dump();
+  EXPECT_EQ(context["events"][0]["text"], "bottle fell on the floor");
+  EXPECT_NE(context["events"][1]["text"].get<std::string>().find("it slipped"), std::string::npos);
+  brain->on_tick();
+  EXPECT_EQ(ports.requests.size(), 2u) << "the failure was handled with the event";
 }
 
 TEST_F(Fixture, LostRobotTriggersAReplanWithoutIt) {

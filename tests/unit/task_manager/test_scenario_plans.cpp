@@ -3,12 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <tuple>
 
 #include "comuros/planning/builtin.h"
 #include "comuros/scenario/scenario.h"
 #include "comuros/task_manager/belief.h"
 #include "comuros/task_manager/brain.h"
 #include "comuros/task_manager/planning_input.h"
+#include "comuros/text.h"
 
 namespace comuros::task_manager {
 namespace {
@@ -116,6 +118,73 @@ TEST(ScenarioPlans, HospitalChangeOfMindWithdrawsTheGoalAndBringsThePlateBack) {
   EXPECT_EQ(p.round.plan.cancel_goals, std::vector<std::string>{mission.goals().front().id}) << dump(p);
   const std::vector<std::string> expected{"robot_dog: STOP", "robot_dog: carry plate to kitchen_counter"};
   EXPECT_EQ(p.lines, expected) << dump(p);
+}
+
+std::string members(const ProposedStep& step) { return text::join(step.assignees, "+"); }
+
+TEST(ScenarioPlans, FormationBringsTheBoxTheArmPushesTheBallInTheTeamDelivers) {
+  const auto formation = load("formation_transport");
+  Belief belief(formation, true);
+  Mission mission;
+  Planned p = plan_for(formation, belief, mission, "Deliver the blue ball to (4, 0)");
+  ASSERT_TRUE(p.round.valid()) << dump(p);
+  ASSERT_EQ(p.round.plan.goals.size(), 1u) << dump(p);
+  EXPECT_EQ(p.round.plan.goals[0].classification, "coordinated") << dump(p);
+  ASSERT_EQ(p.round.plan.steps.size(), 3u) << dump(p);
+  const auto& steps = p.round.plan.steps;
+  EXPECT_EQ(members(steps[0]), "burger1+burger2+waffle3") << dump(p);
+  EXPECT_EQ(steps[0].task, "go to x_arm");
+  EXPECT_EQ(members(steps[1]), "x_arm");
+  EXPECT_EQ(steps[1].task, "push ball into team1");
+  EXPECT_EQ(members(steps[2]), "burger1+burger2+waffle3");
+  EXPECT_EQ(steps[2].task, "carry ball to (4,0)");
+  EXPECT_EQ(steps[1].depends_on, std::vector<std::string>{steps[0].id});
+  EXPECT_EQ(steps[2].depends_on, std::vector<std::string>{steps[1].id});
+}
+
+TEST(ScenarioPlans, BallOutsideTheBoxNoRobotCanReachItSoThePersonPutsItIn) {
+  const auto formation = load("formation_transport#ball-outside");
+  Belief belief(formation, true);
+  Mission mission;
+  Planned first = plan_for(formation, belief, mission, "Deliver the blue ball to (4, 0)");
+  ASSERT_TRUE(first.round.valid()) << dump(first);
+  const auto ids = mission.apply(first.round.plan, "c1", false);
+  ASSERT_EQ(ids.size(), 3u);
+  mission.mark_dispatched(ids[0]);
+  for (const char* member : {"burger1", "burger2", "waffle3"}) mission.on_status(ids[0], member, TASK_COMPLETED, "");
+  mission.mark_dispatched(ids[1]);
+  mission.on_status(ids[1], "x_arm", TASK_FAILED, "ball did not land in box");
+  // The formation is next to the arm; the camera saw the ball on the floor, outside the box.
+  for (const auto& [name, x, y] : {std::tuple{"waffle3", 2.55, 1.2}, {"burger1", 2.05, 1.5}, {"burger2", 2.05, 0.9}}) {
+    RobotState state;
+    state.robot(name);
+    state.available(true);
+    Pose2D pose;
+    pose.x(x);
+    pose.y(y);
+    state.pose(pose);
+    state.carrying({"box"});
+    belief.on_robot_state(state);
+  }
+  Observation seen;
+  seen.object("ball");
+  seen.relation("outside");
+  seen.support("floor");
+  seen.has_position(true);
+  seen.x(2.25);
+  seen.y(0.75);
+  belief.on_observations({seen});
+  const PlanningInput input = make_planning_input(formation, belief, mission, nullptr, "",
+                                                  json::array({{{"id", "e1"}, {"source", "x_arm"},
+                                                                {"text", "ball has not fallen into box"}}}));
+  const Planner planner(formation, BrainOptions{});
+  PlanningRound round = planner.run(input, mission_view(mission), builtin);
+  ASSERT_TRUE(round.valid()) << round.plan.message;
+  ASSERT_EQ(round.plan.steps.size(), 2u) << round.plan.message;
+  EXPECT_EQ(round.plan.steps[0].kind, STEP_HUMAN) << round.plan.message;
+  EXPECT_EQ(round.plan.steps[0].task, "put ball on team1");
+  EXPECT_EQ(members(round.plan.steps[1]), "burger1+burger2+waffle3");
+  EXPECT_EQ(round.plan.steps[1].task, "resume carry ball to (4,0)") << round.plan.message;
 }
 
 }  // namespace

@@ -14,6 +14,8 @@
 
 #include "comuros/clock.h"
 #include "comuros/dds/names.h"
+#include "comuros/dds/request_reply.h"
+#include "comuros/dds/topics.h"
 #include "comuros/dds/writer.h"
 #include "comuros/env.h"
 #include "comuros/ids.h"
@@ -39,6 +41,43 @@ bool wait_until(const std::function<bool()>& done, std::chrono::steady_clock::ti
     std::this_thread::sleep_for(20ms);
   }
   return true;
+}
+
+// The simulated person of a demo: once a human step waits, they do what the
+// scenario says in the world (there is no robot to do it), then report done.
+Status perform_human_help(const scenario::DemoStep& step, MissionObserver& observer, dds::Participant& participant,
+                          dds::Writer<UserCommand>& commands, std::chrono::steady_clock::time_point deadline) {
+  std::string step_id;
+  const bool waiting = wait_until([&] {
+    const auto plan = observer.plan();
+    if (!plan) return false;
+    for (const PlanStep& s : plan->steps()) {
+      if (s.kind() == STEP_HUMAN && s.state() == TASK_IN_PROGRESS) {
+        step_id = s.id();
+        return true;
+      }
+    }
+    return false;
+  }, deadline);
+  if (!waiting) return make_error(ErrorCode::kTimeout, "no human step was asked for in time");
+  dds::Requester<WorldCommand, WorldReply> world(participant, topics::kWorldCommand, topics::kWorldReply, "demo/human");
+  if (!world.wait_for_service(5s)) return make_error(ErrorCode::kUnavailable, "the world simulation does not answer");
+  WorldCommand act;
+  act.robot("human");
+  act.op(WORLD_PLACE_ON);
+  act.object(step.puts_object);
+  act.target(step.puts_on);
+  auto reply = world.call(act, 10s);
+  if (!reply) return make_error(reply.error().code, "the person's action: " + reply.error().message);
+  if (!reply->ok()) return make_error(ErrorCode::kFailed, "the person could not put " + step.puts_object + " on " + step.puts_on + ": " + reply->error());
+  UserCommand done;
+  done.id(unique_id("human"));
+  done.kind(COMMAND_HUMAN_DONE);
+  done.source("human");
+  done.text(step.human);
+  done.ref(step_id);
+  done.stamp(wall_now_s());
+  return commands.write(done);
 }
 
 struct Outcome {
@@ -149,6 +188,13 @@ int demo_command(int argc, char** argv) {
         }
       }
       if (step.delay_s > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(step.delay_s / time_scale));
+      if (!step.human.empty()) {
+        if (Status helped = perform_human_help(step, observer, participant, commands, deadline); !helped) {
+          outcome.reason = "demo step " + std::to_string(i + 1) + ": " + helped.error().message;
+          break;
+        }
+        continue;
+      }
       if (!step.event.empty()) {
         RawEvent event;
         event.id(unique_id("demo-event"));

@@ -115,8 +115,9 @@ std::vector<std::string> MissionObserver::failed_checks(const scenario::Scenario
              << (object ? object->support() : std::string("?")) << ")";
         failed.push_back(what.str());
       }
-    } else if (check.kind == "robot_near") {
-      const EntityState* robot = entity(check.robot);
+    } else if (check.kind == "robot_near" || check.kind == "object_near") {
+      const std::string& who = check.kind == "robot_near" ? check.robot : check.object;
+      const EntityState* robot = entity(who);
       double x = 0.0;
       double y = 0.0;
       if (check.point) {
@@ -128,7 +129,7 @@ std::vector<std::string> MissionObserver::failed_checks(const scenario::Scenario
       }
       const double distance = robot ? std::hypot(robot->x() - x, robot->y() - y) : 1e9;
       if (distance > check.tolerance_m) {
-        what << check.robot << " is " << distance << " m from " << (check.point ? "the goal point" : check.entity)
+        what << who << " is " << distance << " m from " << (check.point ? "the goal point" : check.entity)
              << " (tolerance " << check.tolerance_m << " m)";
         failed.push_back(what.str());
       }

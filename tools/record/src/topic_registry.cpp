@@ -94,8 +94,8 @@ const std::vector<TopicEntry>& all_topics() {
       entry(topics::kServiceStatus),  entry(topics::kRawEvent),       entry(topics::kClassifiedEvent),
       entry(topics::kLlmRequest),     entry(topics::kLlmReply),       entry(topics::kDriverGoal),
       entry(topics::kDriverFeedback), entry(topics::kDriverResult),   entry(topics::kDriverCancel),
-      entry(topics::kDriverState),    entry(topics::kWorldState),     entry(topics::kWorldCommand),
-      entry(topics::kWorldReply)};
+      entry(topics::kDriverState),    entry(topics::kFormationState), entry(topics::kWorldState),
+      entry(topics::kWorldCommand),   entry(topics::kWorldReply)};
   return entries;
 }
 

@@ -38,6 +38,7 @@ inline const TopicDef<DriverFeedback> kDriverFeedback{"comuros/driver/feedback",
 inline const TopicDef<DriverResult> kDriverResult{"comuros/driver/result", QosOptions::command(64)};
 inline const TopicDef<DriverCancel> kDriverCancel{"comuros/driver/cancel", QosOptions::command(64)};
 inline const TopicDef<DriverState> kDriverState{"comuros/driver/state", QosOptions::state(3000ms)};
+inline const TopicDef<FormationState> kFormationState{"comuros/formation/state", QosOptions::state()};
 
 // World simulation.
 inline const TopicDef<WorldState> kWorldState{"comuros/world/state", QosOptions::state()};

@@ -22,7 +22,7 @@
 
 namespace comuros::planning {
 
-enum class Verb { kGo, kCarry, kPick, kTake, kPlace, kSit, kStand, kFind, kStop };
+enum class Verb { kGo, kCarry, kPick, kTake, kPlace, kPush, kSit, kStand, kFind, kStop };
 
 struct Clause {
   Verb verb = Verb::kGo;

@@ -44,6 +44,9 @@ struct PrimitiveSchema {
   std::vector<std::vector<Pattern>> pre;  // all must hold; each is a disjunction
   std::vector<Pattern> add;
   std::vector<Pattern> del;
+  // The command verb the primitive performs when its effects alone cannot tell
+  // ("push": a push into a box adds on(O,T) like a place, without holding O); "" = by effects.
+  std::string verb;
 
   // True when the primitive only moves its robot (adds nothing but at(self, ...)).
   // The step builder keeps a motion together with the action it prepares.

@@ -40,6 +40,10 @@ struct GroundAction {
 // goal fact, expensive, so the search uses it only when robots cannot.
 inline constexpr const char* kHuman = "human";
 inline constexpr double kHumanActionCost = 50.0;
+// The person does as little as possible: moving an object costs them more the
+// farther it goes (putting the ball into the box next to it rather than carrying
+// it to the goal; the robots do the rest).
+inline constexpr double kHumanCostPerMetre = 10.0;
 // "put blue_ball in box": what a person is asked to do to make `fact` true.
 std::string human_task_text(const Atom& fact, const World& world);
 

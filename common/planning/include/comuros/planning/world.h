@@ -26,13 +26,18 @@ struct RobotInfo {
   nlohmann::json properties = nlohmann::json::object();
   std::vector<PrimitiveSchema> primitives;
   std::optional<Point> pose;
+  double theta = 0.0;  // heading, radians (state.pose[2])
   std::string posture;  // "standing" | "sitting" | "" (unknown: treated as standing)
   std::vector<std::string> carrying;
   std::vector<std::string> holding;
   bool busy = false;
   bool available = true;
   std::string current_step;
+  // A formation team (context.teams): acts as one robot, its steps go to all members.
+  std::vector<std::string> members;
+  std::string leader;
 
+  bool is_team() const { return !members.empty(); }
   double number(const char* key, double fallback) const;
   double approach_distance() const { return number("approach_distance_m", 0.3); }
 };

@@ -38,7 +38,28 @@ struct ObjectSpec {
   std::string color;
   double mass_kg = 0.0;
   std::optional<Point> position;     // when on the floor
-  std::string on = "floor";          // floor | robot name (its carrier)
+  std::string on = "floor";          // floor | robot (its carrier) | place | team | container object
+  // An open box other objects can fall into (footprint in metres, x by y); nullopt: not a container.
+  std::optional<Point> container_size_m;
+  double container_height_m = 0.0;
+};
+
+// A formation team: robots that move together holding a shared load (the
+// paper's three TurtleBots carrying a box). Offsets are each member's slot in
+// the formation frame (x ahead, y left) relative to the formation centre, where
+// the carried load rests; the frame's heading is the leader's.
+struct TeamMember {
+  std::string robot;
+  Point offset{0.0, 0.0};
+};
+struct TeamSpec {
+  std::string name;
+  std::vector<std::string> aliases;
+  std::string leader;
+  std::vector<TeamMember> members;   // the leader included
+  std::string carries;               // object resting on the team, or ""
+  nlohmann::json type_definition;    // robots/types/formation_team.json (the team's primitives)
+  const TeamMember* member(const std::string& robot) const;
 };
 
 struct PlaceSpec {
@@ -50,7 +71,8 @@ struct PlaceSpec {
 struct DisruptionSpec {
   std::string id;
   std::string object;
-  std::string action;                // drop
+  std::string action;                // drop | deflect (the next push of `object` lands `offset` off its target)
+  Point offset{0.0, 0.0};            // deflect
   std::string robot;                 // trigger: this robot ...
   double distance_from_start_m = 0.0;  // ... has moved this far from its start
   double after_s = 0.0;              // or: simulated time since start (0 = unused)
@@ -60,6 +82,11 @@ struct DisruptionSpec {
 struct DemoStep {
   std::string say;
   std::string event;                 // instead of `say`: a raw event text ...
+  // ... or the person's help: once a human step waits, the simulated person
+  // puts `puts_object` on/into `puts_on` in the world and reports done saying this.
+  std::string human;
+  std::string puts_object;
+  std::string puts_on;
   std::string source = "user";       // ... and who reports it
   std::string wait_for;              // goal_started | goal_completed | "" (no wait)
   double delay_s = 0.0;
@@ -78,7 +105,7 @@ struct IntentSpec {
 };
 
 struct SuccessCheck {
-  std::string kind;                  // object_on | robot_near
+  std::string kind;                  // object_on | robot_near | object_near
   std::string object;
   std::string robot;
   std::string entity;
@@ -94,6 +121,7 @@ struct Scenario {
   std::vector<RobotSpec> robots;
   std::vector<ObjectSpec> objects;
   std::vector<PlaceSpec> places;
+  std::vector<TeamSpec> teams;
   std::vector<DisruptionSpec> disruptions;
   std::vector<DemoStep> demo_steps;
   double demo_timeout_s = 60.0;
@@ -106,6 +134,8 @@ struct Scenario {
 
   const RobotSpec* robot(const std::string& name) const;  // exact name only
   const ObjectSpec* object(const std::string& name) const;
+  const TeamSpec* team(const std::string& name) const;
+  const TeamSpec* team_of(const std::string& robot) const;  // the team the robot belongs to, or nullptr
 };
 
 // `spec` is a scenario folder, its scenario.json, or a bare name under
@@ -133,5 +163,8 @@ Expected<nlohmann::json> load_robot_type(const std::string& type, const std::vec
 nlohmann::json robots_json(const Scenario& scenario);
 nlohmann::json objects_json(const Scenario& scenario);
 nlohmann::json places_json(const Scenario& scenario);
+// Teams as robot-like entries for the planner: name, type formation_team,
+// members, leader, properties and primitives of the team type.
+nlohmann::json teams_json(const Scenario& scenario);
 
 }  // namespace comuros::scenario

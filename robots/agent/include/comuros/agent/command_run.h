@@ -36,6 +36,7 @@ struct CommandOutcome {
 struct CommandRequest {
   std::string task;
   bool resume = false;  // the step resumes interrupted work (ProgramRunner::run)
+  bool team_step = false;  // a coordinated step: written for the robot's team when it has one
   // Told when the run moves on: "running the program", "program rejected, ...".
   std::function<void(const std::string&)> progress;
 };

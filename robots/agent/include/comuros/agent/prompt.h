@@ -1,6 +1,7 @@
 // What the agent asks the LLM gateway (route robot_code) and how it reads the answer.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,11 @@ struct RobotProfile {
   std::vector<std::string> aliases;
   std::vector<Primitive> primitives;
   nlohmann::json primitives_json = nlohmann::json::array();  // as declared in the type file
+  // The robot's formation team, if any: a team step is written for the team
+  // (its name and its type's primitives); every member runs the same program
+  // and its driver plays its role (leader or slot) in the formation.
+  std::shared_ptr<RobotProfile> team;
+  std::string member;  // in a team profile: the member that runs it
 };
 
 // Builds the profile of `robot` from a loaded scenario.

@@ -15,7 +15,10 @@
 #include <vector>
 
 #include "comuros/dds/types.h"
+#include "comuros/driver_sim/formation_port.h"
 #include "comuros/driver_sim/port.h"
+#include "comuros/formation/formation.h"
+#include "comuros/perception/observer.h"
 #include "comuros/scenario/scenario.h"
 
 namespace comuros::driver_sim {
@@ -81,6 +84,14 @@ class Driver {
   bool shutdown(const std::string& reason, std::chrono::milliseconds timeout = std::chrono::seconds(5));
   std::string running_goal() const;
 
+  // Optional parts, attached before goals arrive. The formation channel lets the
+  // members of the robot's team agree on their motions; the camera checks where
+  // a pushed object landed; the event sink reports what the camera saw go wrong.
+  using EventSink = std::function<void(const RawEvent&)>;
+  void attach_formation(FormationPort& port);
+  void attach_camera(perception::Observer observer);
+  void set_event_sink(EventSink sink);
+
  private:
   struct Job {
     DriverGoal goal;
@@ -114,6 +125,15 @@ class Driver {
   DriverResult push(const std::string& object, const Target& target);
   DriverResult take_slot(const std::string& leader, double dx, double dy);
   DriverResult follow(const std::string& leader, double dx, double dy, double seconds);
+  // formation_motion.cpp: the team's move (the leader drives, followers hold their slots),
+  // with `object` ("" for none) in the team's box; and an arm's push into a carried box.
+  DriverResult formation_move(const Target& target, const std::string& object, const std::string& goal_id);
+  DriverResult lead_formation(const Target& target, const std::string& object, const std::string& goal_id);
+  DriverResult follow_formation(const Target& target);
+  DriverResult push_into(const std::string& object, const std::string& into);
+  // Where `object` is as the camera sees it now (ground truth without a camera): support and position.
+  std::optional<Observation> observe_object(const std::string& object, const std::string& near_container);
+  void publish_formation(const std::string& phase, const std::string& motion_id, double cx, double cy);
 
   // Where a target is now: its point, or the named entity's position (error text if unknown).
   Expected<std::pair<double, double>> locate(const Target& target) const;
@@ -138,6 +158,11 @@ class Driver {
   scenario::Scenario scenario_;
   std::string robot_;
   Capabilities caps_;
+  const scenario::TeamSpec* team_ = nullptr;      // into scenario_, or nullptr
+  std::optional<formation::Geometry> geometry_;
+  FormationPort* formation_ = nullptr;
+  std::optional<perception::Observer> camera_;
+  EventSink events_;
   WorldPort& port_;
   FeedbackSink feedback_;
 

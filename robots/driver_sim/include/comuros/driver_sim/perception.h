@@ -28,8 +28,11 @@ class Battery {
 };
 
 // The robot's DriverState from a world state (nullopt if the robot is not in it).
+// `team`: the formation the robot belongs to ("" if none); a member reports the team's
+// load (and what lies in it) as carried.
 std::optional<DriverState> make_driver_state(const WorldState& world, const std::string& robot, bool has_posture,
-                                             bool has_arm, double battery);
+                                             bool has_arm, double battery,
+                                             const std::string& team = "");
 
 // Reports objects that changed from a robot's carrier (or gripper) to the
 // floor within the camera range: one event per change, also when the object

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include <comuros_idl/World.h>
 #include <nlohmann/json.hpp>
 
 #include "comuros/expected.h"
@@ -45,6 +46,10 @@ struct Fixture {
   double size_x_m = 0.0;
   double size_y_m = 0.0;
   double height_m = 0.0;    // tables: top; containers: wall height
+  // A container object that moves (a box on a formation): its footprint follows
+  // that entity of the world snapshot, its floor is at the entity's height.
+  std::string follows;
+  double base_z_m = 0.0;
   bool contains(double px, double py, double margin = 0.0) const;
 };
 
@@ -62,6 +67,8 @@ struct Scene {
   const RobotBody* robot(const std::string& name) const;
   const Fixture* fixture(const std::string& name) const;
   const ObjectLook* object(const std::string& name) const;
+  // The scene with moving fixtures placed where the snapshot has them.
+  Scene at(const WorldState& world) const;
 };
 
 // Robots from their type properties (footprint_m [length, width], body_height_m,

@@ -59,6 +59,7 @@ struct Command {
   double x = 0.0;
   double y = 0.0;
   double stop_distance = 0.0;
+  double speed_mps = 0.0;  // kMoveTo: at most this fast (0: the robot's own speed)
   std::string object;
   std::string target;
   std::string posture;
@@ -141,6 +142,7 @@ class World {
     std::string next_posture;
     std::string object;
     std::string place_target;
+    double speed_limit = 0.0;  // kMoving: 0 = params.speed_mps
   };
 
   struct Object {
@@ -148,6 +150,19 @@ class World {
     Eigen::Vector2d position{0.0, 0.0};
     double z = 0.0;
     std::string support = "floor";
+    std::optional<Eigen::Vector2d> container_size;  // an open box: what lands inside its footprint stays in it
+    double container_height = 0.0;
+  };
+
+  // A formation team: the load rests on all members at the formation centre.
+  struct Team {
+    std::string name;
+    std::vector<std::pair<std::string, Eigen::Vector2d>> members;  // robot, slot offset (formation frame)
+    std::string leader;
+    double carrier_height = 0.2;
+    double break_distance = 0.3;  // a member this far off its slot: the load falls
+    Eigen::Vector2d centre{0.0, 0.0};
+    double theta = 0.0;
   };
 
   struct Place {
@@ -176,6 +191,13 @@ class World {
                                            const std::string& target) const;
   void complete_timed(Robot& robot);
   void update_carried();
+  void update_teams();
+  // The container object whose footprint holds `point` (not `except`), or nullptr.
+  const Object* container_at(const Eigen::Vector2d& point, const std::string& except) const;
+  // A person's action in the simulation (robot "human"): puts an object on a
+  // place, robot, team or into a container, wherever it is.
+  void human_place(const Command& command, Completion done);
+  const Team* find_team(const std::string& name) const;
   void check_disruptions();
   std::string busy_description(const Robot& robot) const;
   double carrier_height(const Robot& robot) const;
@@ -192,6 +214,7 @@ class World {
   std::vector<Robot> robots_;
   std::vector<Object> objects_;
   std::vector<Place> places_;
+  std::vector<Team> teams_;
   std::vector<Disruption> disruptions_;
   std::vector<std::pair<Completion, OpResult>> finished_;
   std::vector<std::string> notes_;

@@ -62,6 +62,11 @@ struct BrainOptions {
   // matched yet is lost. Until the robot reports a status for it, it is sent
   // again (same id; agents ignore repeats) this often.
   std::chrono::milliseconds resend_after{2000};
+  // A robot that reports a failure often reports what it saw at the same time
+  // (an event through the classifier, a fresher state). The failure's replan
+  // waits this long for it; failures and an event arriving meanwhile are
+  // replanned together, once, from the fresher belief.
+  std::chrono::milliseconds failure_settle{1500};
 };
 
 class BrainPorts {
@@ -140,6 +145,10 @@ class Brain {
   void handle_command(const journal::Command& command);
   void handle_event(const journal::Event& event);
   void handle_trigger(const journal::Trigger& trigger);
+  // Failure triggers waiting for their settle time: handled when due (on_tick) or
+  // folded into the replan of an event that comes first.
+  void handle_due_failures(bool all);
+  nlohmann::json take_failures_json(std::vector<std::string>& ids);
   bool plan(const std::string& command, const nlohmann::json& events, const std::string& trigger, bool replanning);
   void dispatch();
   void send(const Step& step, const std::string& robot);
@@ -171,6 +180,11 @@ class Brain {
   std::chrono::steady_clock::time_point discovery_deadline_;
   bool told_waiting_ = false;
   std::map<std::string, std::chrono::steady_clock::time_point> last_sent_;  // "step/robot"
+  struct SettlingFailure {
+    journal::Trigger trigger;
+    std::chrono::steady_clock::time_point due;
+  };
+  std::vector<SettlingFailure> settling_;
   uint64_t chat_seq_ = 0;
   bool replaying_ = false;
 };

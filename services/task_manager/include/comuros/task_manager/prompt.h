@@ -33,6 +33,7 @@ struct PlanningInput {
   // The scenario's known intents: [{phrases, means, cancels_latest}].
   nlohmann::json intents = nlohmann::json::array();
   bool humans = false;                      // a person ("human") may take steps no robot can do
+  nlohmann::json teams = nlohmann::json::array();  // formation teams (scenario::teams_json)
 };
 
 nlohmann::json planning_context(const PlanningInput& input);
