@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <set>
 
 #include "demo_run.h"
 
@@ -120,7 +121,11 @@ TEST(Scenarios, FormationBallOutsideTheBoxIsHandedToThePersonThenTheTeamDelivers
     relevant = relevant || (e.source() == "x_arm" && e.relevant() && e.text().find("has not fallen into") != std::string::npos);
   }
   EXPECT_TRUE(relevant) << "the arm's event is relevant\n" << demo.explain();
-  EXPECT_LT(t.find("goal", "x_arm", "push_into", push + 1), 0) << "no robot tries again\n" << demo.explain();
+  std::set<std::string> pushes;  // distinct goals (a request re-sent before its reply is the same goal)
+  for (const auto& e : t.entries) {
+    if (e.what == "goal" && e.robot == "x_arm" && e.primitive == "push_into") pushes.insert(e.goal_id);
+  }
+  EXPECT_EQ(pushes.size(), 1u) << "no robot tries again\n" << demo.explain();
   // The person was asked, said done, and only then did the team deliver.
   double asked = -1.0;
   double done = -1.0;

@@ -75,6 +75,12 @@ DriverResult Driver::formation_move(const Target& target, const std::string& obj
 DriverResult Driver::lead_formation(const Target& target, const std::string& object, const std::string& goal_id) {
   auto world_state = state();
   if (!world_state) return result(DRIVER_FAILED, "no world state received yet");
+  // What was just put in (by a person, say) shows in the next world states.
+  for (int fresher = 0; !object.empty() && !rides_on(*world_state, object, team_->name) && fresher < 3; ++fresher) {
+    auto next = port_.wait_newer(world_state->sim_time(), 2000ms);
+    if (!next) break;
+    world_state = next;
+  }
   const EntityState* team = find_entity(*world_state, team_->name);
   const EntityState* self = find_entity(*world_state, robot_);
   if (team == nullptr || self == nullptr) return result(DRIVER_FAILED, "the world does not show " + team_->name);

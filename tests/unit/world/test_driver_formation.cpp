@@ -10,6 +10,7 @@
 
 #include "comuros/driver_sim/driver.h"
 #include "comuros/ids.h"
+#include "comuros/perception/setup.h"
 #include "comuros/scenario/scenario.h"
 #include "comuros/world/local_world.h"
 
@@ -72,6 +73,11 @@ class DriverFormation : public ::testing::TestWithParam<int> {
       for (auto& [other, peer] : channels_) channel->peers.push_back(peer.get());
     }
     drivers_["x_arm"]->set_event_sink([this](const RawEvent& e) { events_.push_back(e); });
+    // The arm checks with its camera (rendered frames and the detector), as in the scenario.
+    auto setup = perception::load_setup(scenario_, std::string(COMUROS_SOURCE_DIR) + "/scenarios/formation_transport/scenario.json",
+                                        "x_arm");
+    ASSERT_TRUE(setup) << setup.error().message;
+    drivers_["x_arm"]->attach_camera(perception::Observer(setup->scene, setup->config, "x_arm"));
   }
   void TearDown() override {
     drivers_.clear();
@@ -129,7 +135,7 @@ TEST_F(DriverFormation, TheArmPushesTheBallIntoTheBoxAndTheTeamDeliversIt) {
   for (const auto& [member, r] : team_run("formation_go_to", {name("target", "x_arm")})) ASSERT_EQ(r.code(), DRIVER_OK) << member;
   DriverResult pushed = submit("x_arm", "push_into", {name("object", "ball"), name("into", "team1")}).get();
   ASSERT_EQ(pushed.code(), DRIVER_OK) << pushed.message();
-  EXPECT_NE(pushed.message().find("inside"), std::string::npos) << pushed.message();
+  EXPECT_NE(pushed.message().find("the camera sees it inside"), std::string::npos) << pushed.message();
   EXPECT_TRUE(events_.empty());
   for (const auto& [member, r] : team_run("formation_carry_to", {name("object", "ball"), point("target", 4.0, 0.0)})) {
     EXPECT_EQ(r.code(), DRIVER_OK) << member << ": " << r.message();

@@ -46,7 +46,8 @@ bool wait_until(const std::function<bool()>& done, std::chrono::steady_clock::ti
 // The simulated person of a demo: once a human step waits, they do what the
 // scenario says in the world (there is no robot to do it), then report done.
 Status perform_human_help(const scenario::DemoStep& step, MissionObserver& observer, dds::Participant& participant,
-                          dds::Writer<UserCommand>& commands, std::chrono::steady_clock::time_point deadline) {
+                          dds::Writer<UserCommand>& commands, std::chrono::steady_clock::time_point deadline,
+                          double time_scale) {
   std::string step_id;
   const bool waiting = wait_until([&] {
     const auto plan = observer.plan();
@@ -60,6 +61,8 @@ Status perform_human_help(const scenario::DemoStep& step, MissionObserver& obser
     return false;
   }, deadline);
   if (!waiting) return make_error(ErrorCode::kTimeout, "no human step was asked for in time");
+  // The person takes a while (delay_s simulated seconds) to come and do it.
+  if (step.delay_s > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(step.delay_s / time_scale));
   dds::Requester<WorldCommand, WorldReply> world(participant, topics::kWorldCommand, topics::kWorldReply, "demo/human");
   if (!world.wait_for_service(5s)) return make_error(ErrorCode::kUnavailable, "the world simulation does not answer");
   WorldCommand act;
@@ -187,9 +190,12 @@ int demo_command(int argc, char** argv) {
           break;
         }
       }
-      if (step.delay_s > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(step.delay_s / time_scale));
+      if (step.delay_s > 0.0 && step.human.empty()) {
+        std::this_thread::sleep_for(std::chrono::duration<double>(step.delay_s / time_scale));
+      }
       if (!step.human.empty()) {
-        if (Status helped = perform_human_help(step, observer, participant, commands, deadline); !helped) {
+        if (Status helped = perform_human_help(step, observer, participant, commands, deadline, time_scale);
+            !helped) {
           outcome.reason = "demo step " + std::to_string(i + 1) + ": " + helped.error().message;
           break;
         }

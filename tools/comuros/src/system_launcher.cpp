@@ -19,7 +19,9 @@ std::vector<std::string> expected_services(const scenario::Scenario& scenario) {
 
 Status start_system(process::ProcessGroup& group, const scenario::Scenario& scenario, const SystemOptions& options) {
   const auto bin = process::executable_dir();
-  const std::string scenario_file = (scenario.directory / "scenario.json").string();
+  // Every service loads the same variant (its disruptions, robots, rules), not only the demo script.
+  const std::string scenario_file =
+      (scenario.directory / "scenario.json").string() + (scenario.variant.empty() ? "" : "#" + scenario.variant);
   std::vector<process::ChildSpec> specs;
   specs.push_back({"world-sim", bin / "comuros-world-sim", {"--scenario", scenario_file}, options.env});
   std::vector<std::string> gateway_args;
