@@ -15,6 +15,7 @@ add_library(comuros_planning STATIC
   src/step_builder.cpp
   src/diagnosis.cpp
   src/planner.cpp
+  src/standing_orders.cpp
   src/program_writer.cpp
   src/event_relevance.cpp
   src/plan_check.cpp

@@ -31,6 +31,10 @@ const std::vector<VerbPhrase>& verb_phrases() {
         {{"stand"}, Verb::kStand},            {{"look", "for"}, Verb::kFind},      {{"search", "for"}, Verb::kFind},
         {{"find"}, Verb::kFind},              {{"locate"}, Verb::kFind},           {{"stop"}, Verb::kStop},
         {{"halt"}, Verb::kStop},              {{"freeze"}, Verb::kStop},
+        {{"give"}, Verb::kGive},              {{"hand", "over"}, Verb::kGive},     {{"hand"}, Verb::kGive},
+        {{"leave"}, Verb::kGive},             {{"drop", "off"}, Verb::kGive},
+        {{"search"}, Verb::kSearch},          {{"survey"}, Verb::kSearch},         {{"scan"}, Verb::kSearch},
+        {{"sweep"}, Verb::kSearch},
     };
     std::stable_sort(v.begin(), v.end(), [](const VerbPhrase& a, const VerbPhrase& b) {
       return a.words.size() > b.words.size();
@@ -162,10 +166,31 @@ std::string resolve_target(const Context& c, Span s, const std::string& actor, c
   return "";
 }
 
+// "each survivor", "every survivor found": the kind word after each/every, singular.
+std::string each_kind_in(const Context& c, Span s) {
+  for (std::size_t i = s.first; i + 1 < s.last; ++i) {
+    if (c.mention_at[i] >= 0 || (c.tokens[i].word != "each" && c.tokens[i].word != "every")) continue;
+    std::string kind = c.tokens[i + 1].word;
+    if (kind.size() > 3 && kind.back() == 's') kind.pop_back();
+    return kind;
+  }
+  return "";
+}
+
+// The words of the first object mention in the span ("first aid kit").
+std::string mention_words(const Context& c, Span s) {
+  const Mention* m = first_mention(c, s, {EntityKind::kObject});
+  if (m == nullptr) return "";
+  std::string out;
+  for (std::size_t i = m->first; i < m->last; ++i)
+    if (!c.tokens[i].word.empty()) out += (out.empty() ? "" : " ") + c.tokens[i].word;
+  return out;
+}
+
 }  // namespace
 
 std::string understood_verbs() {
-  return "go to, walk to, carry ... to, pick, take ... from, place ... on, sit, stand, find, stop";
+  return "go to, walk to, carry ... to, pick, take ... from, place ... on, give ... to, search, sit, stand, find, stop";
 }
 
 std::vector<ParsedGoal> parse_command(std::string_view text, const Lexicon& lexicon, const std::string& default_robot) {
@@ -290,6 +315,28 @@ std::vector<ParsedGoal> parse_command(std::string_view text, const Lexicon& lexi
         case Verb::kFind:
           clause.object = resolve_object(c, after, last_object, "find", problem);
           break;
+        case Verb::kGive: {
+          auto to = find_word(c, after, {"to", "at", "with"}, true);
+          if (!to) {
+            problem = "'give' needs a recipient ('give <object> to <target>')";
+            break;
+          }
+          clause.object = resolve_object(c, {after.first, *to}, last_object, "give", problem);
+          const Span recipient{*to + 1, after.last};
+          clause.each_kind = each_kind_in(c, recipient);
+          if (!clause.each_kind.empty()) {
+            clause.object_words = mention_words(c, {after.first, *to});
+          } else if (problem.empty()) {
+            clause.target = resolve_target(c, recipient, clause.robot, "give", problem);
+          }
+          break;
+        }
+        case Verb::kSearch: {
+          // "search the rubble field for survivors": the area is what comes before "for".
+          auto for_word = find_word(c, after, {"for"}, false);
+          clause.target = resolve_target(c, {after.first, for_word ? *for_word : after.last}, clause.robot, "search", problem);
+          break;
+        }
         case Verb::kSit:
         case Verb::kStand:
         case Verb::kStop:

@@ -6,6 +6,7 @@
 
 #include "comuros/planning/builtin.h"
 #include "comuros/planning/command_parser.h"
+#include "comuros/planning/standing_orders.h"
 #include "json_access.h"
 
 namespace comuros::planning {
@@ -29,6 +30,7 @@ Relevance classify_event(const EventInfo& event, const World& world) {
     std::string goal, object, robot;
   };
   std::vector<Carry> carries;
+  std::vector<StandingOrder> orders;
   auto note = [&](const std::string& text, const std::vector<std::string>& assignees, const std::string& id) {
     for (const auto& a : assignees) involved[a].insert(id);
     std::string actor = assignees.size() == 1 ? assignees[0] : "";
@@ -46,6 +48,19 @@ Relevance classify_event(const EventInfo& event, const World& world) {
     }
   for (const auto& s : world.steps)
     if (is_active_status(s.status)) note(s.task, s.assignees, s.id);
+
+  // A newly found object that a standing order waits for ("each survivor"); the
+  // order may be part of a goal already done (the search that found it).
+  for (const auto& g : world.goals)
+    for (const auto& p : parse_command(g.text, lex, g.assignees.size() == 1 ? g.assignees[0] : ""))
+      for (const auto& c : p.clauses)
+        if (auto order = standing_order_of(c, g.id)) orders.push_back(*order);
+  if (event.has_observation && !involved.count(event.obs_object))
+    if (const ObjectInfo* found = world.object(event.obs_object))
+      for (const auto& order : orders)
+        if (is_of_kind(*found, order.kind) && !is_named_by(*found, order.object_words))
+          return {true, "it finds " + found->name + ", and " + order.goal_id + " gives " + order.object_words +
+                            " to each " + order.kind + " found"};
 
   if (active.empty() && involved.empty()) return {false, "there are no unfinished goals or steps for it to affect"};
 

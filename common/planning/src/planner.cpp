@@ -12,6 +12,7 @@
 #include "comuros/planning/partial_order.h"
 #include "comuros/planning/references.h"
 #include "comuros/planning/search.h"
+#include "comuros/planning/standing_orders.h"
 #include "comuros/planning/step_builder.h"
 #include "comuros/planning/text.h"
 
@@ -27,7 +28,18 @@ struct GoalWork {
   std::vector<Clause> clauses;   // without stop clauses
   std::vector<std::string> stop_robots;
   std::string infeasible;        // reason, "" while feasible
+  std::vector<StandingOrder> orders;  // standing orders in its text (their clauses are not planned)
 };
+
+// Applies a total-order plan to a state (STRIPS: delete, then add).
+State apply_plan(const Problem& pb, State state, const std::vector<int>& plan) {
+  for (int a : plan) {
+    const GroundAction& action = pb.actions[static_cast<std::size_t>(a)];
+    for (int f : action.del) state.reset(f);
+    for (int f : action.add) state.set(f);
+  }
+  return state;
+}
 
 bool reachable_goal(const Problem& pb, const std::vector<double>& costs, std::size_t g) {
   for (const auto& cond : pb.goals[g]) {
@@ -79,6 +91,7 @@ json plan_world(World world, PlanStats* stats) {
   std::vector<std::string> cancel_ids;
   std::vector<std::string> cancel_stops;
   std::string intent_note;
+  std::string prioritised;  // entity whose goal goes first ("help survivor_3 first")
   if (const IntentInfo* intent = world.command.empty() ? nullptr : match_intent(world)) {
     intent_note = "I take '" + world.command + "' to mean: " + (intent->means.empty() ? "stop that" : intent->means) + ".";
     if (intent->cancels_latest) {
@@ -103,7 +116,21 @@ json plan_world(World world, PlanStats* stats) {
       world.command = join(stops, " and ");
       cancel_stops.clear();
     }
+  } else if (auto first = world.command.empty() ? std::nullopt : priority_target(world.command, lex)) {
+    // "help survivor_3 first": only when an unfinished goal serves it; the
+    // unfinished goals are then replanned with that one at the front.
+    for (const auto& g : world.goals) {
+      if (!is_active_status(g.status)) continue;
+      for (const auto& p : parse_command(g.text, lex, g.assignees.size() == 1 ? g.assignees[0] : ""))
+        for (const auto& c : p.clauses)
+          if (c.target == *first) prioritised = *first;
+    }
+    if (!prioritised.empty()) {
+      intent_note = "Serving " + prioritised + " first, as asked; the other unfinished work follows.";
+      world.command.clear();
+    }
   }
+  const bool reparse = replan || !prioritised.empty();
 
   auto add_parsed = [&](GoalWork gw, const std::vector<ParsedGoal>& parsed) {
     for (const auto& p : parsed) {
@@ -114,12 +141,14 @@ json plan_world(World world, PlanStats* stats) {
           else
             for (const auto& r : world.robots)
               if (r.busy) gw.stop_robots.push_back(r.name);
+        } else if (auto order = standing_order_of(c, gw.id)) {
+          gw.orders.push_back(*order);
         } else {
           gw.clauses.push_back(c);
         }
       }
     }
-    if (parsed.empty() && gw.infeasible.empty())
+    if (parsed.empty() && gw.infeasible.empty() && gw.orders.empty())
       gw.infeasible = "could not understand '" + gw.text + "'; I understand: " + understood_verbs();
     for (const auto& c : gw.clauses) {
       if (!gw.infeasible.empty()) break;
@@ -129,7 +158,7 @@ json plan_world(World world, PlanStats* stats) {
     goals.push_back(std::move(gw));
   };
 
-  if (replan) {
+  if (reparse) {
     for (const auto& g : world.goals) {
       if (!is_active_status(g.status)) continue;
       if (std::find(cancel_ids.begin(), cancel_ids.end(), g.id) != cancel_ids.end()) continue;
@@ -156,11 +185,24 @@ json plan_world(World world, PlanStats* stats) {
   } else if (!world.command.empty()) {
     auto parsed = parse_command(world.command, lex);
     std::size_t k = 0;
-    for (const auto& p : parsed) {
+    for (std::size_t n = 0; n < parsed.size(); ++n) {
+      // A part that is only a standing order ("and quadruped give a kit to each
+      // survivor") belongs to the goal before it (the search that finds them):
+      // that goal is done when its own work is, the order's instances are goals of their own.
+      std::vector<ParsedGoal> parts{parsed[n]};
+      std::string text = parsed[n].text;
+      auto only_orders = [](const ParsedGoal& p) {
+        return p.problem.empty() && !p.clauses.empty() &&
+               std::all_of(p.clauses.begin(), p.clauses.end(), [](const Clause& c) { return !c.each_kind.empty(); });
+      };
+      while (n + 1 < parsed.size() && only_orders(parsed[n + 1]) && !only_orders(parsed[n])) {
+        parts.push_back(parsed[++n]);
+        text += " and " + parsed[n].text;
+      }
       GoalWork gw;
       gw.id = "new" + std::to_string(++k);
-      gw.text = p.text;
-      add_parsed(std::move(gw), {p});
+      gw.text = text;
+      add_parsed(std::move(gw), parts);
     }
     if (parsed.empty()) {
       GoalWork gw;
@@ -168,6 +210,69 @@ json plan_world(World world, PlanStats* stats) {
       gw.text = world.command;
       add_parsed(std::move(gw), {});
     }
+  }
+
+  // Standing orders (of any goal, finished or not) and what goals already serve:
+  // every known recipient nobody serves yet gets a goal of its own.
+  std::vector<StandingOrder> orders;
+  std::vector<std::string> served, used;
+  for (const auto& g : world.goals) {
+    for (const auto& p : parse_command(g.text, lex, g.assignees.size() == 1 ? g.assignees[0] : ""))
+      for (const auto& c : p.clauses) {
+        if (auto order = standing_order_of(c, g.id)) orders.push_back(*order);
+        else if (c.verb == Verb::kGive && !c.target.empty()) {
+          served.push_back(c.target);
+          used.push_back(c.object);
+        }
+      }
+  }
+  for (const auto& g : goals) {
+    if (g.existing) continue;
+    for (const auto& o : g.orders) orders.push_back(o);
+    for (const auto& c : g.clauses)
+      if (c.verb == Verb::kGive && !c.target.empty()) {
+        served.push_back(c.target);
+        used.push_back(c.object);
+      }
+  }
+  std::vector<std::string> order_notes;
+  std::size_t new_ids = 0;
+  for (const auto& g : goals)
+    if (!g.existing) ++new_ids;
+  for (const auto& order : orders) {
+    for (const auto& instance : due_instances(world, order, served, used)) {
+      GoalWork gw;
+      gw.id = "new" + std::to_string(++new_ids);
+      gw.text = instance.text;
+      gw.infeasible = instance.problem;
+      add_parsed(std::move(gw), parse_command(instance.text, lex));
+      order_notes.push_back("New goal for " + instance.target + " (standing order '" + order.object_words +
+                            " to each " + order.kind + "'): " + instance.text + ".");
+    }
+  }
+
+  // A giver serves the recipients of its standing orders one after another:
+  // the one asked for first, then the one it is working on, then in the order found.
+  std::vector<std::size_t> ordered;
+  for (const auto& order : orders) {
+    if (order.robot.empty()) continue;
+    std::vector<std::size_t> mine;
+    for (std::size_t i = 0; i < goals.size(); ++i) {
+      const auto& cl = goals[i].clauses;
+      const ObjectInfo* target = cl.size() == 1 ? world.object(cl[0].target) : nullptr;
+      if (target != nullptr && cl[0].verb == Verb::kGive && cl[0].robot == order.robot && is_of_kind(*target, order.kind) &&
+          std::find(ordered.begin(), ordered.end(), i) == ordered.end())
+        mine.push_back(i);
+    }
+    const RobotInfo* giver = world.robot(order.robot);
+    const StepInfo* running = giver != nullptr && giver->busy ? world.step(giver->current_step) : nullptr;
+    auto rank = [&](std::size_t i) {
+      if (!prioritised.empty() && goals[i].clauses[0].target == prioritised) return 0;
+      if (running != nullptr && running->goal == goals[i].id) return 1;
+      return 2;
+    };
+    std::stable_sort(mine.begin(), mine.end(), [&](std::size_t a, std::size_t b) { return rank(a) < rank(b); });
+    ordered.insert(ordered.end(), mine.begin(), mine.end());
   }
 
   for (auto& g : goals) {
@@ -189,7 +294,7 @@ json plan_world(World world, PlanStats* stats) {
 
   // Robots busy with other goals are left alone for a plain command (retry without if needed).
   std::set<std::string> frozen;
-  if (!replan) {
+  if (!reparse) {
     std::set<std::string> named;
     for (const auto& g : goals) {
       for (const auto& c : g.clauses)
@@ -211,7 +316,30 @@ json plan_world(World world, PlanStats* stats) {
     std::vector<PlanningGoal> pg;
     for (auto i : which) pg.push_back({goals[i].clauses});
     Attempt a{ground(world, pg, {frz, use_humans}), {}};
-    a.result = search(a.problem, world.node_limit);
+    // Ordered goals are reached one after another (each search keeps the
+    // earlier ones), then the rest jointly; otherwise all jointly.
+    std::vector<std::size_t> sequence;
+    for (auto i : ordered)
+      for (std::size_t k = 0; k < which.size(); ++k)
+        if (which[k] == i) sequence.push_back(k);
+    if (sequence.size() < 2) {
+      a.result = search(a.problem, world.node_limit);
+    } else {
+      Problem part = a.problem;
+      std::vector<std::vector<Condition>> kept;
+      for (std::size_t n = 0; n <= sequence.size(); ++n) {
+        if (n < sequence.size()) kept.push_back(a.problem.goals[sequence[n]]);
+        part.goals = n < sequence.size() ? kept : a.problem.goals;
+        SearchResult r = search(part, world.node_limit);
+        a.result.expanded += r.expanded;
+        a.result.generated += r.generated;
+        a.result.node_limit_hit = a.result.node_limit_hit || r.node_limit_hit;
+        a.result.solved = r.solved;
+        if (!r.solved) break;
+        a.result.plan.insert(a.result.plan.end(), r.plan.begin(), r.plan.end());
+        part.init = apply_plan(a.problem, part.init, r.plan);
+      }
+    }
     st.expanded += a.result.expanded;
     st.actions = a.problem.actions.size();
     st.facts = a.problem.facts.size();
@@ -310,6 +438,11 @@ json plan_world(World world, PlanStats* stats) {
     } else {
       g["classification"] = built.classification[it->second];
       g["reason"] = built.notes[it->second];
+      if (goals[i].clauses.empty() && !goals[i].orders.empty()) {
+        const StandingOrder& o = goals[i].orders.front();
+        g["reason"] = "standing order: each " + o.kind + " the team finds gets a " + o.object_words +
+                      " (a goal of its own, in the order found)";
+      }
       for (const auto& s : built.goal_steps[it->second]) g["steps"].push_back(s);
     }
     out["goals"].push_back(g);
@@ -337,6 +470,7 @@ json plan_world(World world, PlanStats* stats) {
     summary = replan ? "No change needed: the current tasks continue." : "Nothing to do: the goal already holds.";
   }
   if (!summary.empty()) sentences.insert(sentences.begin(), summary);
+  sentences.insert(sentences.begin(), order_notes.begin(), order_notes.end());
   if (!resolved.note.empty()) sentences.insert(sentences.begin(), resolved.note);
   if (!intent_note.empty()) sentences.insert(sentences.begin(), intent_note);
   out["message"] = join(sentences, " ");

@@ -47,6 +47,8 @@ const char* verb_text(Verb verb) {
     case Verb::kStand: return "stand";
     case Verb::kFind: return "find";
     case Verb::kStop: return "stop";
+    case Verb::kGive: return "give";
+    case Verb::kSearch: return "search";
   }
   return "?";
 }
@@ -60,6 +62,10 @@ std::string render(const Clause& c) {
     case Verb::kTake: return s + "take " + c.object + " from " + c.target;
     case Verb::kPlace: return s + "place " + c.object + " on " + c.target;
     case Verb::kFind: return s + "find " + c.object;
+    case Verb::kGive:
+      return s + "give " + (c.each_kind.empty() ? c.object : c.object_words) + " to " +
+             (c.each_kind.empty() ? c.target : "each " + c.each_kind);
+    case Verb::kSearch: return s + "search " + c.target;
     case Verb::kSit:
     case Verb::kStand:
     case Verb::kStop: return s + verb_text(c.verb);
@@ -89,6 +95,12 @@ std::optional<std::vector<Atom>> clause_goal(const Clause& c, const std::string&
     case Verb::kFind:
       if (r.empty()) return std::nullopt;
       return std::vector<Atom>{{"seen", {r, c.object}}};
+    case Verb::kGive:
+      if (!c.each_kind.empty()) return std::vector<Atom>{};  // a standing order: its instances are the goals
+      return std::vector<Atom>{{"at", {c.object, c.target}}, {"on_floor", {c.object}}};
+    case Verb::kSearch:
+      if (r.empty()) return std::nullopt;
+      return std::vector<Atom>{{"searched", {r, c.target}}};
     case Verb::kStop: return std::vector<Atom>{};
   }
   return std::nullopt;
@@ -104,6 +116,8 @@ std::vector<Atom> clause_effects(const Clause& c, const std::string& r) {
     case Verb::kSit: return {{"sitting", {r}}};
     case Verb::kStand: return {{"standing", {r}}};
     case Verb::kFind: return {{"seen", {r, c.object}}};
+    case Verb::kGive: return {{"at", {c.object, c.target}}, {"on_floor", {c.object}}};
+    case Verb::kSearch: return {{"searched", {r, c.target}}};
     case Verb::kStop: return {};
   }
   return {};
@@ -114,8 +128,10 @@ std::optional<Clause> clause_of_call(const PrimitiveSchema& prim, const std::str
   std::vector<Atom> adds = ground_adds(prim, robot, values);
   std::vector<std::string> choices = values;
   choices.push_back("");
-  // Most specific verbs first: carry_to also moves the robot, but it is a carry.
-  for (Verb v : {Verb::kCarry, Verb::kPlace, Verb::kTake, Verb::kPick, Verb::kFind, Verb::kSit, Verb::kStand, Verb::kGo}) {
+  // Most specific verbs first: carry_to also moves the robot, but it is a carry;
+  // a drop-off also moves the object, but it is left there (a give).
+  for (Verb v : {Verb::kGive, Verb::kCarry, Verb::kPlace, Verb::kTake, Verb::kPick, Verb::kFind, Verb::kSearch,
+                 Verb::kSit, Verb::kStand, Verb::kGo}) {
     for (const auto& object : choices) {
       for (const auto& target : choices) {
         Clause c;
@@ -123,8 +139,10 @@ std::optional<Clause> clause_of_call(const PrimitiveSchema& prim, const std::str
         c.robot = robot;
         c.object = object;
         c.target = target;
-        bool needs_object = v == Verb::kCarry || v == Verb::kPlace || v == Verb::kPick || v == Verb::kTake || v == Verb::kFind;
-        bool needs_target = v == Verb::kCarry || v == Verb::kPlace || v == Verb::kGo || v == Verb::kTake;
+        bool needs_object = v == Verb::kCarry || v == Verb::kPlace || v == Verb::kPick || v == Verb::kTake ||
+                            v == Verb::kFind || v == Verb::kGive;
+        bool needs_target = v == Verb::kCarry || v == Verb::kPlace || v == Verb::kGo || v == Verb::kTake ||
+                            v == Verb::kGive || v == Verb::kSearch;
         if (needs_object == object.empty() || needs_target == target.empty()) continue;
         if (v == Verb::kTake && (target == object || prim.args.size() < 2)) continue;  // "from" is an argument of its own
         if (contains_all(adds, clause_effects(c, robot))) return c;

@@ -194,6 +194,8 @@ Status read_world(const json& root, Scenario& out) {
     object.mass_kg = mass;
     object.position = position;
     object.on = on;
+    if (node.contains("known") && !node["known"].is_boolean()) return invalid(fields.where + ".known", "true or false");
+    object.known = node.value("known", true);
     const bool on_place = places.is_object() && places.contains(on);
     if ((on == "floor" || on_place) && !position) {
       return invalid(fields.where + ".position", "needed for an object on the floor or on a place");
@@ -212,6 +214,11 @@ Status read_world(const json& root, Scenario& out) {
     if (!position) return invalid(fields.where + ".position", "missing");
     place.aliases = aliases;
     place.position = *position;
+    if (node.contains("shape") && node["shape"].is_object()) {
+      const Fields shape{node["shape"], fields.where + ".shape"};
+      COMUROS_TRY(size, shape.point("size"));
+      place.size = size;
+    }
     out.places.push_back(std::move(place));
   }
   size_t index = 0;
@@ -300,7 +307,7 @@ Status read_demo_and_success(const json& root, Scenario& out) {
   index = 0;
   for (const json& node : root.value("success", json::array())) {
     const std::string where = "scenario.success[" + std::to_string(index++) + "]";
-    if (!node.is_object() || node.size() != 1) return invalid(where, "must be {\"object_on\": {...}} or {\"robot_near\": {...}}");
+    if (!node.is_object() || node.size() != 1) return invalid(where, "must be {\"object_on\": {...}}, {\"robot_near\": {...}} or {\"object_near\": {...}}");
     SuccessCheck check;
     check.kind = node.begin().key();
     const Fields fields{node.begin().value(), where + "." + check.kind};
@@ -314,7 +321,18 @@ Status read_demo_and_success(const json& root, Scenario& out) {
     check.entity = entity;
     check.point = point;
     check.tolerance_m = tolerance;
-    if (check.kind != "object_on" && check.kind != "robot_near") return invalid(where, "unknown check '" + check.kind + "'");
+    if (check.kind != "object_on" && check.kind != "robot_near" && check.kind != "object_near") {
+      return invalid(where, "unknown check '" + check.kind + "'");
+    }
+    if (check.kind == "object_near") {  // an object left near an entity or a point
+      if (out.object(object) == nullptr) return invalid(fields.where + ".object", "unknown object '" + object + "'");
+      if (!point && out.object(entity) == nullptr && out.robot(entity) == nullptr &&
+          std::none_of(out.places.begin(), out.places.end(), [&](const PlaceSpec& p) { return p.name == entity; })) {
+        return invalid(fields.where + ".entity", "unknown entity '" + entity + "' (or give a point)");
+      }
+      out.success.push_back(std::move(check));
+      continue;
+    }
     const bool place_support = check.kind == "object_on" && std::any_of(out.places.begin(), out.places.end(),
                                                                         [&](const PlaceSpec& p) { return p.name == robot; });
     if (out.robot(robot) == nullptr && !place_support) {

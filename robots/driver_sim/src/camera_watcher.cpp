@@ -57,10 +57,17 @@ std::vector<RawEvent> CameraWatcher::update(const WorldState& world) {
   }
   for (const perception::Sighting& sighting : frame->sightings) {
     const Observation& seen = sighting.observation;
-    if (seen.support() != "floor") continue;
     std::string text;
     Observation observation = seen;
-    if (auto fell = off_robot_.find(seen.object()); fell != off_robot_.end()) {
+    if (auto unknown = to_find_.find(seen.object()); unknown != to_find_.end()) {
+      char where[64];
+      std::snprintf(where, sizeof where, "(%.2f, %.2f)", seen.x(), seen.y());
+      text = "found " + seen.object() + " at " + where;
+      observation.relation("found");
+      to_find_.erase(unknown);
+    } else if (seen.support() != "floor") {
+      continue;
+    } else if (auto fell = off_robot_.find(seen.object()); fell != off_robot_.end()) {
       char where[64];
       std::snprintf(where, sizeof where, "(%.2f, %.2f)", seen.x(), seen.y());
       text = seen.object() + " fell from " + fell->second + " onto the floor at " + where;

@@ -33,6 +33,7 @@ const std::vector<Signature>& signatures() {
       {"sit", {}},
       {"stand", {}},
       {"carry_to", {{"object", Param::kName}, {"target", Param::kTarget}}},
+      {"drop_off", {{"object", Param::kName}, {"target", Param::kTarget}}},
       {"find", {{"object", Param::kName}}},
       {"pick", {{"object", Param::kName}}},
       {"take", {{"object", Param::kName}, {"from", Param::kName}}},
@@ -47,6 +48,7 @@ const std::vector<Signature>& signatures() {
       {"hover", {{"seconds", Param::kNumber}}},
       {"look", {{"object", Param::kName}}},
       {"describe", {}},
+      {"search", {{"area", Param::kName}}},
       // formation team members
       {"take_slot", {{"leader", Param::kName}, {"dx", Param::kNumber}, {"dy", Param::kNumber}}},
       {"follow_in_formation",
@@ -166,6 +168,7 @@ Capabilities Capabilities::from_spec(const scenario::RobotSpec& spec) {
   c.stand_time_s = spec.property("stand_time_s", c.stand_time_s);
   c.pick_time_s = spec.property("pick_time_s", c.pick_time_s);
   c.place_time_s = spec.property("place_time_s", c.place_time_s);
+  c.search_lane_spacing_m = spec.property("search_lane_spacing_m", c.search_lane_spacing_m);
   const auto primitives = spec.type_definition.value("primitives", nlohmann::json::array());
   for (const auto& p : primitives) {
     if (p.is_object() && p.contains("name") && p["name"].is_string()) {
@@ -522,6 +525,8 @@ DriverResult Driver::run_primitive(const std::string& primitive, const std::vect
   if (primitive == "sit") return posture("sitting");
   if (primitive == "stand") return posture("standing");
   if (primitive == "carry_to") return carry(values[0].name, values[1]);
+  if (primitive == "drop_off") return drop_off(values[0].name, values[1]);
+  if (primitive == "search") return search(values[0].name);
   if (primitive == "find") return find(values[0].name);
   if (primitive == "pick") return pick(values[0].name);
   if (primitive == "take") return take(values[0].name, values[1].name);
@@ -680,6 +685,18 @@ DriverResult Driver::carry(const std::string& object, const Target& target) {
   return result(DRIVER_OK, "carried " + object + " to " + target.text(), pose_values());
 }
 
+DriverResult Driver::drop_off(const std::string& object, const Target& target) {
+  DriverResult carried = carry(object, target);
+  if (carried.code() != DRIVER_OK) return carried;
+  WorldCommand command;
+  command.op(WORLD_PLACE_ON);
+  command.object(object);
+  command.target("floor");
+  DriverResult out = outcome_of(world(command, timeout_for(1.0)), "leaving " + object);
+  if (out.code() == DRIVER_OK) out.message("left " + object + " at " + target.text());
+  return out;
+}
+
 DriverResult Driver::find(const std::string& object) {
   if (caps_.camera_range_m <= 0.0) return result(DRIVER_FAILED, robot_ + " has no camera");
   set_progress([] { return std::make_pair(0.5, std::string("looking around")); });
@@ -803,6 +820,48 @@ DriverResult Driver::fly_to(const Target& target) {
     if (up.code() != DRIVER_OK) return up;
   }
   return move(target, "flying");
+}
+
+// A lawnmower pattern over the area's shape (lanes along x, `search_lane_spacing_m`
+// apart), or a pass over its position when it has no size. What the camera sees
+// on the way is reported by the watcher, not by this primitive.
+DriverResult Driver::search(const std::string& area) {
+  if (caps_.camera_range_m <= 0.0) return result(DRIVER_FAILED, robot_ + " has no camera to search with");
+  const scenario::PlaceSpec* place = nullptr;
+  for (const scenario::PlaceSpec& p : scenario_.places)
+    if (p.name == area) place = &p;
+  if (place == nullptr) return result(DRIVER_REJECTED, "unknown area '" + area + "': not a place of the world");
+  std::vector<std::pair<double, double>> waypoints;
+  const double cx = place->position[0];
+  const double cy = place->position[1];
+  if (!place->size) {
+    waypoints.emplace_back(cx, cy);
+  } else {
+    const double half_x = (*place->size)[0] / 2.0;
+    const double half_y = (*place->size)[1] / 2.0;
+    const double spacing = std::max(0.1, caps_.search_lane_spacing_m);
+    const int lanes = std::max(1, static_cast<int>(std::ceil((*place->size)[1] / spacing)));
+    for (int lane = 0; lane < lanes; ++lane) {
+      const double y = lanes == 1 ? cy : cy - half_y + (2.0 * half_y) * lane / (lanes - 1);
+      const bool forward = lane % 2 == 0;
+      waypoints.emplace_back(forward ? cx - half_x : cx + half_x, y);
+      waypoints.emplace_back(forward ? cx + half_x : cx - half_x, y);
+    }
+  }
+  for (std::size_t k = 0; k < waypoints.size(); ++k) {
+    Target point;
+    point.is_point = true;
+    point.x = waypoints[k].first;
+    point.y = waypoints[k].second;
+    DriverResult leg = fly_to(point);
+    if (leg.code() != DRIVER_OK) {
+      if (leg.code() == DRIVER_CANCELLED) return leg;
+      leg.message("search of " + area + " stopped at waypoint " + std::to_string(k + 1) + " of " +
+                  std::to_string(waypoints.size()) + ": " + leg.message());
+      return leg;
+    }
+  }
+  return result(DRIVER_OK, "searched " + area + " (" + std::to_string(waypoints.size()) + " waypoints)", pose_values());
 }
 
 DriverResult Driver::hover(double seconds) {

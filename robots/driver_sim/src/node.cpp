@@ -72,6 +72,10 @@ struct DriverNode::Impl {
       }
       camera_watcher.emplace(robot, perception::Observer(options.perception->scene, options.perception->config, robot),
                              std::move(frames));
+      std::set<std::string> unknown;
+      for (const scenario::ObjectSpec& object : scenario.objects)
+        if (!object.known) unknown.insert(object.name);
+      camera_watcher->look_out_for(std::move(unknown));
       spdlog::info("{}: camera perception ({} view, {:.1f} m)", robot,
                    perception::to_string(options.perception->config.camera.view),
                    options.perception->config.camera.range_m);

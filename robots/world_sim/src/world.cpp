@@ -218,6 +218,16 @@ void World::place_on(Robot& robot, const Command& command, Completion done) {
     finish_now(done, OpResult::failure(busy_description(robot)));
     return;
   }
+  // A robot without an arm leaves what rides on its own carrier on the floor
+  // in front of it (a quadruped dropping off a first-aid kit).
+  if (Object* carried = find_object(command.object);
+      carried != nullptr && carried->support == robot.name && command.target == "floor" && robot.holding != carried->name) {
+    carried->support = "floor";
+    carried->position = robot.position + heading(robot.theta) * kPutDownAhead;
+    carried->z = 0.0;
+    finish_now(done, OpResult::success());
+    return;
+  }
   if (auto problem = place_problem(robot, command.object, command.target)) {
     finish_now(done, OpResult::failure(*problem));
     return;

@@ -72,7 +72,15 @@ json Belief::robots_json(const std::function<std::string(const std::string&)>& r
 
 json Belief::objects_json() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  json objects = scenario::objects_json(scenario_);
+  json all = scenario::objects_json(scenario_);
+  json objects = json::array();
+  for (json& object : all) {
+    const std::string name = object["name"];
+    // What the team has not found yet is not part of what it knows.
+    const scenario::ObjectSpec* spec = scenario_.object(name);
+    if (spec != nullptr && !spec->known && observed_.count(name) == 0) continue;
+    objects.push_back(std::move(object));
+  }
   for (json& object : objects) {
     const std::string name = object["name"];
     if (auto seen = observed_.find(name); seen != observed_.end()) {

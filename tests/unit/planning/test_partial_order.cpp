@@ -12,8 +12,8 @@ TEST(PartialOrder, RecoveryPlanOrdersOnlyWhatIsNeeded) {
   auto w = load_world(testing::fixture("hardware_experiment_context.json"), true);
   ASSERT_TRUE(w.has_value());
   apply_observations(*w);
-  Clause go{Verb::kGo, "waffle", "", "bottle", false, ""};
-  Clause carry{Verb::kCarry, "robot_dog", "green_object", "(4,0)", false, ""};
+  Clause go{Verb::kGo, "waffle", "", "bottle", false, "", "", ""};
+  Clause carry{Verb::kCarry, "robot_dog", "green_object", "(4,0)", false, "", "", ""};
   Problem pb = ground(*w, {{{go}}, {{carry}}}, {});
   SearchResult r = search(pb, 10000);
   ASSERT_TRUE(r.solved);

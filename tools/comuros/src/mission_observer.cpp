@@ -115,6 +115,18 @@ std::vector<std::string> MissionObserver::failed_checks(const scenario::Scenario
              << (object ? object->support() : std::string("?")) << ")";
         failed.push_back(what.str());
       }
+    } else if (check.kind == "object_near") {
+      const EntityState* object = entity(check.object);
+      const EntityState* target = check.point ? nullptr : entity(check.entity);
+      const double x = check.point ? (*check.point)[0] : (target ? target->x() : 1e9);
+      const double y = check.point ? (*check.point)[1] : (target ? target->y() : 1e9);
+      const double distance = object ? std::hypot(object->x() - x, object->y() - y) : 1e9;
+      if (object == nullptr || object->support() != "floor" || distance > check.tolerance_m) {
+        what << check.object << " was not left at " << (check.point ? "the goal point" : check.entity) << " ("
+             << (object ? "on " + object->support() + ", " + std::to_string(distance) + " m away" : std::string("unknown"))
+             << "; tolerance " << check.tolerance_m << " m)";
+        failed.push_back(what.str());
+      }
     } else if (check.kind == "robot_near") {
       const EntityState* robot = entity(check.robot);
       double x = 0.0;

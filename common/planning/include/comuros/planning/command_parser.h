@@ -10,6 +10,9 @@
 //   take|unload|pick <object> from|off <target>   (from a carrier or a place)
 //   place|put|drop|load <object> on|onto|in|into|at <target>
 //   sit [down] | stand [up] | find|look for|search for|locate <object> | stop
+//   give|hand [over]|leave|drop off <object> to|at|with <target>   (off the carrier, left there)
+//   search|survey|scan|sweep <area> [for <what>]
+//   give <object> to each|every <kind> [found]   (a standing order: one goal per <kind> the team finds)
 // Clauses are separated by , ; . "and" "then". A clause that names another
 // robot starts a new goal ("waffle go to the bottle and burger go home").
 #pragma once
@@ -22,7 +25,7 @@
 
 namespace comuros::planning {
 
-enum class Verb { kGo, kCarry, kPick, kTake, kPlace, kSit, kStand, kFind, kStop };
+enum class Verb { kGo, kCarry, kPick, kTake, kPlace, kSit, kStand, kFind, kStop, kGive, kSearch };
 
 struct Clause {
   Verb verb = Verb::kGo;
@@ -31,6 +34,11 @@ struct Clause {
   std::string target;  // canonical entity name or point constant (go, carry, place)
   bool resume = false;
   std::string text;    // the clause as written
+  // A standing order ("give a first aid kit to each survivor"): the kind of
+  // target ("survivor") and the words naming the kind of object ("first aid
+  // kit"); the clause itself has no target and is not planned directly.
+  std::string each_kind;
+  std::string object_words;
 };
 
 struct ParsedGoal {

@@ -9,6 +9,8 @@
 //   place O on T           on(O,T)                         on(O,T)
 //   sit / stand (R)        sitting(R) / standing(R)        same
 //   find O      (R)        seen(R,O)                       seen(R,O)
+//   give O to T            at(O,T), on_floor(O)            at(O,T), on_floor(O)
+//   search A    (R)        searched(R,A)                   searched(R,A)
 //   stop                   (none: becomes a stop step)
 #pragma once
 

@@ -39,12 +39,16 @@ struct ObjectSpec {
   double mass_kg = 0.0;
   std::optional<Point> position;     // when on the floor
   std::string on = "floor";          // floor | robot name (its carrier)
+  // false: in the world, but the team does not know of it until a robot's
+  // camera finds it (survivors to be searched for).
+  bool known = true;
 };
 
 struct PlaceSpec {
   std::string name;
   std::vector<std::string> aliases;
   Point position{0.0, 0.0};
+  std::optional<Point> size;         // shape.size [x, y] in metres (areas, tables, containers)
 };
 
 struct DisruptionSpec {

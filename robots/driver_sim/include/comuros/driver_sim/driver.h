@@ -38,6 +38,7 @@ struct Capabilities {
   double stand_time_s = 1.5;
   double pick_time_s = 2.0;
   double place_time_s = 2.0;
+  double search_lane_spacing_m = 1.5;   // drones: distance between the lanes of a search pattern
   std::vector<std::string> primitives;  // what this robot type offers
 
   static Capabilities from_spec(const scenario::RobotSpec& spec);
@@ -103,6 +104,8 @@ class Driver {
   DriverResult move(const Target& target, const std::string& verb);
   DriverResult posture(const std::string& posture);
   DriverResult carry(const std::string& object, const Target& target);
+  DriverResult drop_off(const std::string& object, const Target& target);
+  DriverResult search(const std::string& area);
   DriverResult find(const std::string& object);
   DriverResult pick(const std::string& object);
   DriverResult take(const std::string& object, const std::string& from);
