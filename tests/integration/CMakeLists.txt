@@ -24,6 +24,12 @@ target_link_libraries(test_scenarios PRIVATE comuros_testing comuros_process GTe
 target_compile_definitions(test_scenarios PRIVATE COMUROS_BIN_DIR="${CMAKE_BINARY_DIR}/bin" COMUROS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 comuros_target_defaults(test_scenarios)
 gtest_discover_tests(test_scenarios DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 240 LABELS integration)
+# The disaster-relief simulation and its re-prioritisation variant through `comuros demo`.
+add_executable(test_disaster_relief test_disaster_relief.cpp)
+target_link_libraries(test_disaster_relief PRIVATE comuros_testing comuros_process GTest::gtest_main)
+target_compile_definitions(test_disaster_relief PRIVATE COMUROS_BIN_DIR="${CMAKE_BINARY_DIR}/bin" COMUROS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+comuros_target_defaults(test_disaster_relief)
+gtest_discover_tests(test_disaster_relief DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 240 LABELS integration)
 # comuros launch on deploy/compose.yaml: the mission, restarts, clean stops.
 add_executable(test_launch test_launch.cpp)
 target_link_libraries(test_launch PRIVATE comuros_testing comuros_process nlohmann_json::nlohmann_json GTest::gtest_main)

@@ -29,7 +29,7 @@ namespace comuros::testing {
 // Everything the test saw on the driver and task topics, in arrival order.
 struct Timeline {
   struct Entry {
-    std::string what;  // goal | result | cancel | assignment
+    std::string what;  // goal | result | cancel | assignment | event (classified; code 1 = relevant)
     std::string robot;
     std::string primitive;
     std::string goal_id;
@@ -93,7 +93,14 @@ class DemoRun {
     std::filesystem::remove_all(work_);
     std::filesystem::create_directories(work_);
     goals_ = std::make_unique<dds::Reader<DriverGoal>>(participant_, topics::kDriverGoal, [this](const DriverGoal& g) {
-      timeline.add({"goal", g.robot(), g.primitive(), g.goal_id(), -1, ""});
+      // Text: the arguments ("object=kit_1 target=survivor_1"), and "resume" for a resumed goal.
+      std::string args;
+      for (const Arg& a : g.args()) {
+        args += (args.empty() ? "" : " ") + a.name() + "=" +
+                (a.kind() == ARG_POINT ? "(" + std::to_string(a.x()) + "," + std::to_string(a.y()) + ")" : a.text());
+      }
+      if (g.resume()) args += " resume";
+      timeline.add({"goal", g.robot(), g.primitive(), g.goal_id(), -1, args});
     });
     results_ = std::make_unique<dds::Reader<DriverResult>>(participant_, topics::kDriverResult, [this](const DriverResult& r) {
       timeline.add({"result", r.robot(), "", r.goal_id(), static_cast<int>(r.code()), r.message()});
@@ -112,6 +119,8 @@ class DemoRun {
         });
     events_ = std::make_unique<dds::Reader<ClassifiedEvent>>(participant_, topics::kClassifiedEvent,
                                                              [this](const ClassifiedEvent& e) {
+                                                               timeline.add({"event", e.source(), "", e.id(),
+                                                                             e.relevant() ? 1 : 0, e.text()});
                                                                std::lock_guard<std::mutex> lock(mutex_);
                                                                classified.push_back(e);
                                                              });

@@ -419,7 +419,14 @@ json plan_world(World world, PlanStats* stats) {
     std::vector<StepGoal> sg;
     std::map<std::string, int> stops;
     for (std::size_t k = 0; k < which.size(); ++k) {
-      sg.push_back({goals[which[k]].id, goals[which[k]].existing});
+      // Only work that was started is resumed; a goal none of whose steps ran yet starts afresh.
+      bool started = false;
+      for (const auto& step : world.steps)
+        started = started || (step.goal == goals[which[k]].id && step.status != "PENDING" && step.status != "SUPERSEDED" &&
+                              step.status != "CANCELLED" && !step.status.empty());
+      const bool has_steps = std::any_of(world.steps.begin(), world.steps.end(),
+                                         [&](const StepInfo& step) { return step.goal == goals[which[k]].id; });
+      sg.push_back({goals[which[k]].id, goals[which[k]].existing && (started || !has_steps)});
       for (const auto& r : goals[which[k]].stop_robots) stops.emplace(r, static_cast<int>(k));
     }
     built = build_steps(world, best.problem, best.result.plan, po, sg, stops);

@@ -31,10 +31,19 @@ std::vector<std::string> Mission::apply(const ProposedPlan& plan, const std::str
   std::map<std::string, std::string> goal_ids;  // proposed -> mission
   for (const ProposedGoal& proposed : plan.goals) {
     if (Goal* existing = find_goal(proposed.id)) {
+      // A command that replans an existing goal ("help survivor_3 first") gives it
+      // new steps: its steps of earlier plans that never started are replaced.
+      const bool replanned = !supersede && std::any_of(plan.steps.begin(), plan.steps.end(), [&](const ProposedStep& s) {
+        return s.goal == proposed.id || s.resumes == proposed.id;
+      });
       for (Step& step : steps_) {
         if (supersede && step.goal == existing->id && step.state == TASK_FAILED) {
           step.state = TASK_CANCELLED;
           step.detail = "failed (" + step.detail + "); replaced by a new plan";
+        }
+        if (replanned && step.goal == existing->id && !step.dispatched && step.state == TASK_PENDING) {
+          step.state = TASK_CANCELLED;
+          step.detail = "superseded by a new plan";
         }
       }
       goal_ids[proposed.id] = proposed.id;  // an existing goal, replanned: its class may change

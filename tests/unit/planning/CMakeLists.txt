@@ -15,6 +15,7 @@ add_executable(test_planning
   test_errors.cpp
   test_plan_check.cpp
   test_references.cpp
+  test_standing_orders.cpp
 )
 target_link_libraries(test_planning PRIVATE comuros_planning GTest::gtest_main)
 target_compile_definitions(test_planning PRIVATE
