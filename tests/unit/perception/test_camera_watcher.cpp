@@ -106,5 +106,29 @@ TEST(CameraWatcher, AnObjectOutsideTheBoxItWasIn) {
   EXPECT_EQ(events[0].observations()[0].support(), "floor");
 }
 
+TEST(CameraWatcher, AnObjectTheTeamDoesNotKnowIsReportedFoundOnceWhenSeen) {
+  CameraWatcher w = watcher();
+  w.look_out_for({"blue_ball"});
+  WorldState hidden = world(0.0, false, -1.57);  // facing away
+  hidden.entities().push_back(entity("blue_ball", "object", 2.2, 0.1));
+  EXPECT_TRUE(w.update(hidden).empty()) << "not found while out of view";
+  WorldState seen = world(0.25, false);
+  seen.entities().push_back(entity("blue_ball", "object", 2.2, 0.1));
+  auto events = w.update(seen);
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].text().rfind("found blue_ball at (2.", 0), 0u) << events[0].text();
+  ASSERT_EQ(events[0].observations().size(), 1u);
+  const Observation& o = events[0].observations()[0];
+  EXPECT_EQ(o.relation(), "found");
+  EXPECT_EQ(o.support(), "floor");
+  EXPECT_NEAR(o.x(), 2.2, 0.08);
+  EXPECT_NEAR(o.y(), 0.1, 0.08);
+  for (int i = 0; i < 4; ++i) {
+    WorldState again = world(0.5 + i * 0.25, false);
+    again.entities().push_back(entity("blue_ball", "object", 2.2, 0.1));
+    EXPECT_TRUE(w.update(again).empty()) << "found once";
+  }
+}
+
 }  // namespace
 }  // namespace comuros::driver_sim
