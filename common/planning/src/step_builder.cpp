@@ -1,6 +1,7 @@
 #include "comuros/planning/step_builder.h"
 
 #include <algorithm>
+#include <map>
 #include <set>
 
 #include "comuros/planning/command_parser.h"
@@ -55,7 +56,10 @@ BuiltPlan build_steps(const World& world, const Problem& pb, const std::vector<i
     if (act(i).milestone_goal < 0) chain[act(i).robot].push_back(i);
 
   // A busy robot whose new work is exactly its current step keeps going: no steps.
+  // One whose new work begins with its current step keeps going too, and gets
+  // steps only for what follows (`kept`: the actions its current step performs).
   std::set<std::string> skipped;
+  std::map<std::string, std::vector<int>> kept;
   for (const auto& r : world.robots) {
     auto it = chain.find(r.name);
     if (!r.busy || it == chain.end() || explicit_stops.count(r.name) > 0) continue;
@@ -69,12 +73,20 @@ BuiltPlan build_steps(const World& world, const Problem& pb, const std::vector<i
         now.push_back(render(c));
       }
     for (int p : it->second) next.push_back(action_text(act(p)));
-    if (now != next) continue;
+    const bool prefix = !now.empty() && now.size() < next.size() && std::equal(now.begin(), now.end(), next.begin());
+    if (now != next && !prefix) continue;
+    const std::vector<int> current_part(it->second.begin(), it->second.begin() + static_cast<long>(now.size()));
     bool needed = false;  // does another robot wait for these actions?
-    for (int p : it->second)
+    for (int p : current_part)
       for (int q = 0; q < n; ++q)
         if (act(q).milestone_goal < 0 && act(q).robot != r.name && prec(p, q)) needed = true;
-    if (!needed) skipped.insert(r.name);
+    if (needed) continue;
+    if (!prefix) {
+      skipped.insert(r.name);
+    } else {
+      kept[r.name] = current_part;
+      it->second.erase(it->second.begin(), it->second.begin() + static_cast<long>(now.size()));
+    }
   }
 
   auto build = [&](bool fine) {
@@ -85,7 +97,7 @@ BuiltPlan build_steps(const World& world, const Problem& pb, const std::vector<i
     // Stop steps first.
     for (const auto& r : world.robots) {
       bool has_work = chain.count(r.name) > 0 && skipped.count(r.name) == 0;
-      if ((r.busy && has_work) || explicit_stops.count(r.name) > 0) {
+      if ((r.busy && has_work && kept.count(r.name) == 0) || explicit_stops.count(r.name) > 0) {
         BuiltStep s;
         s.kind = "stop";
         s.robot = r.name;
@@ -261,13 +273,19 @@ BuiltPlan build_steps(const World& world, const Problem& pb, const std::vector<i
   for (std::size_t g = 0; g < goals.size(); ++g) {
     if (!out.goal_steps[g].empty()) continue;
     bool continues = false;
-    for (const auto& r : skipped)
-      for (int p : chain[r])
+    auto continued = [&](const std::string& robot) -> const std::vector<int>& {
+      static const std::vector<int> none;
+      if (skipped.count(robot)) return chain[robot];
+      auto k = kept.find(robot);
+      return k != kept.end() ? k->second : none;
+    };
+    for (const auto& r : world.robots)
+      for (int p : continued(r.name))
         if (serves[static_cast<std::size_t>(p)].count(static_cast<int>(g))) continues = true;
     std::string note = continues ? "no change: the robot continues its current step" : "already satisfied";
     for (const auto& r : world.robots)
-      if (continues && skipped.count(r.name) && !r.current_step.empty())
-        for (int p : chain[r.name])
+      if (continues && !r.current_step.empty())
+        for (int p : continued(r.name))
           if (serves[static_cast<std::size_t>(p)].count(static_cast<int>(g)))
             note = "no change: " + r.name + " continues step " + r.current_step;
     out.notes[g] = note;

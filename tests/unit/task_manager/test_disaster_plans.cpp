@@ -11,6 +11,7 @@
 #include "comuros/task_manager/belief.h"
 #include "comuros/task_manager/brain.h"
 #include "comuros/task_manager/planning_input.h"
+#include "comuros/task_manager/planning_session.h"
 
 namespace comuros::task_manager {
 namespace {
@@ -185,6 +186,20 @@ TEST_F(DisasterPlans, APriorityForSomethingNoGoalServesIsAnOrdinaryCommand) {
         {"search rubble_field"});
   Planned p = round("help the camp first", json::array());
   EXPECT_EQ(p.round.plan.message.find("first, as asked"), std::string::npos) << dump(p);
+}
+
+// `comuros plan` on the benchmark's disaster scenario: the kit the scenario puts
+// on the quadruped's back is on it for the planner (robots never reported).
+TEST(DisasterBenchmark, TheKitOnTheQuadrupedsBackReachesThePlanner) {
+  auto scenario = scenario::load(std::string(COMUROS_SOURCE_DIR) + "/scenarios/benchmark/main/disaster_relief");
+  ASSERT_TRUE(scenario.has_value()) << scenario.error().message;
+  PlanningSession session(*scenario, BrainOptions{}, builtin);
+  ASSERT_TRUE(session.say("quadruped carry the first aid kit to (6, 2)"));
+  const ProposedPlan& plan = session.rounds().back().round.plan;
+  ASSERT_EQ(plan.goals.size(), 1u) << plan.message;
+  EXPECT_NE(plan.goals[0].classification, "infeasible") << plan.goals[0].reason;
+  ASSERT_EQ(plan.steps.size(), 1u) << plan.message;
+  EXPECT_EQ(plan.steps[0].task, "carry first_aid_kit to (6,2)");
 }
 
 }  // namespace
