@@ -144,7 +144,13 @@ BuiltPlan build_steps(const World& world, const Problem& pb, const std::vector<i
       for (const auto& u : units) {
         bool ext = false;
         for (int p : u.actions) ext = ext || external(p);
-        bool merge = !fine && current >= 0 && !u.resume && steps[static_cast<std::size_t>(current)].resumes.empty() && !ext;
+        // Work for another goal is a step of its own (one delivery per step).
+        const bool same_goals =
+            current >= 0 && !steps[static_cast<std::size_t>(current)].actions.empty() &&
+            serves[static_cast<std::size_t>(steps[static_cast<std::size_t>(current)].actions.back())] ==
+                serves[static_cast<std::size_t>(u.actions.back())];
+        bool merge = !fine && current >= 0 && !u.resume && steps[static_cast<std::size_t>(current)].resumes.empty() && !ext &&
+                     same_goals;
         if (!merge) {
           BuiltStep s;
           s.kind = "task";
