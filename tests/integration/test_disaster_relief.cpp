@@ -34,13 +34,17 @@ int result_of(testing::Timeline& t, long goal) {
   return -1;
 }
 
-// drop_off goals that ended OK for a survivor ("target=survivor_2").
+// Distinct drop_off goals that ended OK for a survivor ("target=survivor_2"); a goal
+// request sent again (same id) counts once.
 int delivered(testing::Timeline& t, const std::string& survivor) {
-  int n = 0;
+  std::set<std::string> ids;
   for (long i = find_text(t, "goal", "quadruped", "drop_off", "target=" + survivor); i >= 0;
-       i = find_text(t, "goal", "quadruped", "drop_off", "target=" + survivor, i + 1))
-    if (result_of(t, i) == kOk) ++n;
-  return n;
+       i = find_text(t, "goal", "quadruped", "drop_off", "target=" + survivor, i + 1)) {
+    if (result_of(t, i) != kOk) continue;
+    std::lock_guard<std::mutex> lock(t.mutex);
+    ids.insert(t.entries[static_cast<size_t>(i)].goal_id);
+  }
+  return static_cast<int>(ids.size());
 }
 
 // Where the first relevant "found <survivor>" event is; -1 if none.

@@ -93,7 +93,7 @@ std::optional<std::string> priority_target(std::string_view command, const Lexic
   for (const Token& t : tokens) words.insert(t.word);
   const bool asks_first = words.count("first") > 0 &&
                           (words.count("help") > 0 || words.count("serve") > 0 || words.count("treat") > 0 ||
-                           words.count("attend") > 0 || words.count("go") > 0);
+                           words.count("attend") > 0);
   const bool asks_priority = words.count("prioritise") > 0 || words.count("prioritize") > 0 ||
                              words.count("priority") > 0 || asks_first;
   if (!asks_priority) return std::nullopt;
