@@ -48,6 +48,8 @@ const char* verb_text(Verb verb) {
     case Verb::kStand: return "stand";
     case Verb::kFind: return "find";
     case Verb::kStop: return "stop";
+    case Verb::kGive: return "give";
+    case Verb::kSearch: return "search";
   }
   return "?";
 }
@@ -62,6 +64,10 @@ std::string render(const Clause& c) {
     case Verb::kPlace: return s + "place " + c.object + " on " + c.target;
     case Verb::kPush: return s + "push " + c.object + " into " + c.target;
     case Verb::kFind: return s + "find " + c.object;
+    case Verb::kGive:
+      return s + "give " + (c.each_kind.empty() ? c.object : c.object_words) + " to " +
+             (c.each_kind.empty() ? c.target : "each " + c.each_kind);
+    case Verb::kSearch: return s + "search " + c.target;
     case Verb::kSit:
     case Verb::kStand:
     case Verb::kStop: return s + verb_text(c.verb);
@@ -92,6 +98,12 @@ std::optional<std::vector<Atom>> clause_goal(const Clause& c, const std::string&
     case Verb::kFind:
       if (r.empty()) return std::nullopt;
       return std::vector<Atom>{{"seen", {r, c.object}}};
+    case Verb::kGive:
+      if (!c.each_kind.empty()) return std::vector<Atom>{};  // a standing order: its instances are the goals
+      return std::vector<Atom>{{"at", {c.object, c.target}}, {"on_floor", {c.object}}};
+    case Verb::kSearch:
+      if (r.empty()) return std::nullopt;
+      return std::vector<Atom>{{"searched", {r, c.target}}};
     case Verb::kStop: return std::vector<Atom>{};
   }
   return std::nullopt;
@@ -108,6 +120,8 @@ std::vector<Atom> clause_effects(const Clause& c, const std::string& r) {
     case Verb::kSit: return {{"sitting", {r}}};
     case Verb::kStand: return {{"standing", {r}}};
     case Verb::kFind: return {{"seen", {r, c.object}}};
+    case Verb::kGive: return {{"at", {c.object, c.target}}, {"on_floor", {c.object}}};
+    case Verb::kSearch: return {{"searched", {r, c.target}}};
     case Verb::kStop: return {};
   }
   return {};
@@ -118,9 +132,10 @@ std::optional<Clause> clause_of_call(const PrimitiveSchema& prim, const std::str
   std::vector<Atom> adds = ground_adds(prim, robot, values);
   std::vector<std::string> choices = values;
   choices.push_back("");
-  // Most specific verbs first: carry_to also moves the robot, but it is a carry.
-  for (Verb v : {Verb::kCarry, Verb::kPush, Verb::kPlace, Verb::kTake, Verb::kPick, Verb::kFind, Verb::kSit, Verb::kStand,
-                 Verb::kGo}) {
+  // Most specific verbs first: carry_to also moves the robot, but it is a carry;
+  // a drop-off also moves the object, but it is left there (a give).
+  for (Verb v : {Verb::kGive, Verb::kCarry, Verb::kPush, Verb::kPlace, Verb::kTake, Verb::kPick, Verb::kFind,
+                 Verb::kSearch, Verb::kSit, Verb::kStand, Verb::kGo}) {
     if ((v == Verb::kPush) != (prim.verb == "push")) continue;  // a push is only what says so
     for (const auto& object : choices) {
       for (const auto& target : choices) {
@@ -130,8 +145,9 @@ std::optional<Clause> clause_of_call(const PrimitiveSchema& prim, const std::str
         c.object = object;
         c.target = target;
         bool needs_object = v == Verb::kCarry || v == Verb::kPlace || v == Verb::kPush || v == Verb::kPick ||
-                            v == Verb::kTake || v == Verb::kFind;
-        bool needs_target = v == Verb::kCarry || v == Verb::kPlace || v == Verb::kPush || v == Verb::kGo || v == Verb::kTake;
+                            v == Verb::kTake || v == Verb::kFind || v == Verb::kGive;
+        bool needs_target = v == Verb::kCarry || v == Verb::kPlace || v == Verb::kPush || v == Verb::kGo ||
+                            v == Verb::kTake || v == Verb::kGive || v == Verb::kSearch;
         if (needs_object == object.empty() || needs_target == target.empty()) continue;
         if (v == Verb::kTake && (target == object || prim.args.size() < 2)) continue;  // "from" is an argument of its own
         if (contains_all(adds, clause_effects(c, robot))) return c;

@@ -42,6 +42,9 @@ struct ObjectSpec {
   // An open box other objects can fall into (footprint in metres, x by y); nullopt: not a container.
   std::optional<Point> container_size_m;
   double container_height_m = 0.0;
+  // false: in the world, but the team does not know of it until a robot's
+  // camera finds it (survivors to be searched for).
+  bool known = true;
 };
 
 // A formation team: robots that move together holding a shared load (the
@@ -66,6 +69,7 @@ struct PlaceSpec {
   std::string name;
   std::vector<std::string> aliases;
   Point position{0.0, 0.0};
+  std::optional<Point> size;         // shape.size [x, y] in metres (areas, tables, containers)
 };
 
 struct DisruptionSpec {
