@@ -1,7 +1,7 @@
 // `comuros bench planning`: the paper's planning benchmark (section IV) over
 // a dataset (scenarios/benchmark), one or more models, printed as a table and
 // written as JSON and a PNG chart of per-scenario correctness per model.
-#include "command.h"
+#include "bench_registry.h"
 
 #include <cstdio>
 #include <cstdlib>
@@ -21,12 +21,12 @@ namespace {
 using nlohmann::json;
 
 constexpr const char* kUsage =
-    "bench planning --dataset DIR [--set main|replanning|phrasing] --llm SPEC [--llm SPEC]... [--repeats N] "
+    "--dataset DIR [--set main|replanning|phrasing] --llm SPEC [--llm SPEC]... [--repeats N] "
     "[--workers N] [--profile json|comuros-text] [--temperature T] [--config FILE] [--audit FILE|-] "
     "[--json OUT] [--plot PNG] [--quiet]";
 
 int usage_error(const std::string& message) {
-  std::fprintf(stderr, "comuros bench planning: %s\nusage: comuros %s\n", message.c_str(), kUsage);
+  std::fprintf(stderr, "comuros bench planning: %s\nusage: comuros bench planning %s\n", message.c_str(), kUsage);
   return 2;
 }
 
@@ -43,7 +43,6 @@ Expected<int> integer(const service::Args& args, const std::string& name, int fa
 }
 
 int bench_planning(int argc, char** argv) {
-  if (argc < 3 || std::string(argv[2]) != "planning") return usage_error("unknown or missing benchmark (only 'planning')");
   auto args = service::Args::parse(argc, argv,
                                    {"dataset", "set", "llm", "repeats", "workers", "profile", "temperature", "config",
                                     "audit", "json", "plot", "quiet!"},
@@ -119,8 +118,8 @@ int bench_planning(int argc, char** argv) {
   return 0;
 }
 
-const bool registered = register_command(
-    "bench", {kUsage, "score the planning pipeline on a benchmark dataset (TA, TC, IoU, Exec, correctness)", bench_planning});
+const bool registered = register_benchmark(
+    "planning", {kUsage, "score the planning pipeline on a benchmark dataset (TA, TC, IoU, Exec, correctness)", bench_planning});
 
 }  // namespace
 }  // namespace comuros::cli
