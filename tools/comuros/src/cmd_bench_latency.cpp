@@ -1,0 +1,302 @@
+// `comuros bench latency`: what the system adds between a user's command (or
+// a driver's raw event) and the first goal at a driver, with an instant model
+// (the builtin planner), next to the raw DDS round trip between two
+// processes with the same QoS (bench_round_trip.h). The whole system runs as
+// separate processes (system_launcher.h); this process plays the user and a
+// driver's sensor and listens on the driver topics.
+//
+// Hops on the critical path (each one DDS write -> read between processes):
+//  command: user_command, llm request + reply (planner), task_assignment,
+//           llm request + reply (robot_code), driver goal                  = 7
+//  event:   raw event, llm request + reply (classifier), classified event,
+//           llm request + reply (planner), task_assignment, driver cancel  = 8
+//           (the replan's first step stops the robot: its driver message is
+//           the cancel; the first driver *goal* of the replan comes after the
+//           stop is reported done, and is measured too)
+#include <condition_variable>
+#include <cstdio>
+#include <mutex>
+
+#include "bench_processes.h"
+#include "bench_registry.h"
+#include "bench_round_trip.h"
+#include "comuros/bench/machine.h"
+#include "comuros/bench/stats.h"
+#include "comuros/bench/table.h"
+#include "comuros/clock.h"
+#include "comuros/dds/reader.h"
+#include "comuros/dds/writer.h"
+#include "comuros/ids.h"
+#include "comuros/service/args.h"
+#include "mission_observer.h"
+#include "system_launcher.h"
+
+namespace comuros::cli {
+namespace {
+
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+
+constexpr const char* kUsage = "[--runs N] [--event-runs N] [--pings N] [--time-scale X] [--logs DIR] [--json FILE|-]";
+constexpr int kCommandHops = 7;
+constexpr int kEventHops = 8;
+
+int usage_error(const std::string& message) {
+  std::fprintf(stderr, "comuros bench latency: %s\nusage: comuros bench latency %s\n", message.c_str(), kUsage);
+  return 2;
+}
+
+int fail(const std::string& message, const process::ProcessGroup& group) {
+  std::fprintf(stderr, "comuros bench latency: %s (logs in %s)\n", message.c_str(), group.log_dir().c_str());
+  return 1;
+}
+
+Expected<int> integer(const service::Args& args, const std::string& name, int fallback, int min, int max) {
+  if (!args.has(name)) return fallback;
+  try {
+    size_t used = 0;
+    const int value = std::stoi(args.get(name), &used);
+    if (used == args.get(name).size() && value >= min && value <= max) return value;
+  } catch (const std::exception&) {
+  }
+  return make_error(ErrorCode::kInvalidArgument, "--" + name + ": a whole number from " + std::to_string(min) + " to " +
+                                                     std::to_string(max) + ", got '" + args.get(name) + "'");
+}
+
+// What arrived on the driver and task topics, with arrival times; waits are
+// woken by the readers (no polling).
+class DriverTraffic {
+ public:
+  struct Arrival {
+    Clock::time_point at;
+    std::string robot;
+  };
+
+  explicit DriverTraffic(dds::Participant& participant)
+      : goals_(participant, topics::kDriverGoal, [this](const DriverGoal& goal) { add(goal_arrivals_, goal.robot()); }),
+        cancels_(participant, topics::kDriverCancel,
+                 [this](const DriverCancel& cancel) { add(cancel_arrivals_, cancel.robot()); }),
+        statuses_(participant, topics::kTaskStatus, [this](const TaskStatus& status) {
+          if (status.state() == TASK_COMPLETED) add(completions_, status.robot());
+        }) {}
+
+  // The first goal (or cancel, with `or_cancel`) for `robot` that arrived after `since`.
+  std::optional<Clock::time_point> wait_goal(const std::string& robot, Clock::time_point since, bool or_cancel,
+                                             std::chrono::milliseconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    std::optional<Clock::time_point> found;
+    changed_.wait_for(lock, timeout, [&] {
+      found = first_after(goal_arrivals_, robot, since);
+      if (or_cancel) {
+        const auto cancel = first_after(cancel_arrivals_, robot, since);
+        if (cancel && (!found || *cancel < *found)) found = cancel;
+      }
+      return found.has_value();
+    });
+    return found;
+  }
+
+  bool wait_completed(const std::string& robot, Clock::time_point since, std::chrono::milliseconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    return changed_.wait_for(lock, timeout, [&] { return first_after(completions_, robot, since).has_value(); });
+  }
+
+ private:
+  void add(std::vector<Arrival>& list, const std::string& robot) {
+    const auto now = Clock::now();
+    std::lock_guard<std::mutex> lock(mutex_);
+    list.push_back({now, robot});
+    changed_.notify_all();
+  }
+  static std::optional<Clock::time_point> first_after(const std::vector<Arrival>& list, const std::string& robot,
+                                                      Clock::time_point since) {
+    for (const Arrival& arrival : list) {
+      if (arrival.robot == robot && arrival.at > since) return arrival.at;
+    }
+    return std::nullopt;
+  }
+
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::vector<Arrival> goal_arrivals_, cancel_arrivals_, completions_;
+  dds::Reader<DriverGoal> goals_;
+  dds::Reader<DriverCancel> cancels_;
+  dds::Reader<TaskStatus> statuses_;
+};
+
+double ms_between(Clock::time_point from, Clock::time_point to) {
+  return std::chrono::duration<double, std::milli>(to - from).count();
+}
+
+json ratio_json(const bench::Summary& pipeline, int hops, const bench::Summary& hop) {
+  return {{"hops", hops},
+          {"p50", pipeline.p50 / (hops * hop.p50)},
+          {"p99", pipeline.p99 / (hops * hop.p99)}};
+}
+
+int bench_latency(int argc, char** argv) {
+  auto args = service::Args::parse(argc, argv, {"runs", "event-runs", "pings", "time-scale", "logs", "json"}, 3);
+  if (!args) return usage_error(args.error().message);
+  auto runs = integer(*args, "runs", 200, 1, 100000);
+  if (!runs) return usage_error(runs.error().message);
+  auto event_runs = integer(*args, "event-runs", *runs, 0, 100000);
+  if (!event_runs) return usage_error(event_runs.error().message);
+  auto pings = integer(*args, "pings", 1000, 10, 1000000);
+  if (!pings) return usage_error(pings.error().message);
+  double time_scale = 10.0;
+  try {
+    time_scale = std::stod(args->get("time-scale", "10"));
+  } catch (const std::exception&) {
+    return usage_error("--time-scale: a number (simulated time speed-up), got '" + args->get("time-scale") + "'");
+  }
+  const bench::MachineInfo machine = bench::machine_info();
+  auto scenario = scenario::load("hardware_experiment");
+  if (!scenario) return usage_error(scenario.error().message);
+
+  const dds::ParticipantOptions options = bench_participant_options("latency");
+  auto env = bench_child_env(options);
+  env["COMUROS_TIME_SCALE"] = std::to_string(time_scale);
+  dds::Participant participant(options);
+  MissionObserver observer(participant, {});
+  DriverTraffic traffic(participant);
+  dds::Writer<UserCommand> commands(participant, topics::kUserCommand);
+  dds::Writer<RawEvent> events(participant, topics::kRawEvent);
+  process::ProcessGroup group(bench_log_dir("latency", args->get("logs")));
+
+  auto trips = measure_round_trips(participant, group, env, *pings);
+  if (!trips) return fail("raw DDS round trip: " + trips.error().message, group);
+  std::vector<double> hops;
+  for (const double trip : *trips) hops.push_back(trip / 2.0);
+
+  SystemOptions system{"hardware_experiment", "builtin", env};
+  if (Status started = start_system(group, *scenario, system); !started) return fail(started.error().message, group);
+  if (Status ready = wait_until_ready(group, observer, *scenario, 60s, [] { return true; }); !ready) {
+    return fail(ready.error().message, group);
+  }
+  if (!commands.wait_for_readers(1, 10s) || !events.wait_for_readers(1, 10s)) {
+    return fail("the task manager / classifier did not match the bench's writers", group);
+  }
+
+  auto say = [&](const std::string& text) -> Status {
+    UserCommand command;
+    command.id(unique_id("bench"));
+    command.kind(COMMAND_SAY);
+    command.source("user");
+    command.text(text);
+    command.stamp(wall_now_s());
+    return commands.write(command);
+  };
+  // Command path: waffle drives back and forth between two points 1 m apart.
+  std::vector<double> command_ms;
+  for (int i = 0; i < *runs; ++i) {
+    const std::string text = i % 2 == 0 ? "waffle go to (1.6, 1.2)" : "waffle go to (0.6, 1.2)";
+    const auto start = Clock::now();
+    if (Status written = say(text); !written) return fail(written.error().message, group);
+    auto goal = traffic.wait_goal("waffle", start, false, 20s);
+    if (!goal) return fail("run " + std::to_string(i) + ": no driver goal for waffle within 20 s of '" + text + "'", group);
+    command_ms.push_back(ms_between(start, *goal));
+    if (!traffic.wait_completed("waffle", *goal, 60s)) return fail("run " + std::to_string(i) + ": waffle did not complete '" + text + "'", group);
+  }
+
+  // Event path: while waffle drives to the bottle, a sensor reports that the
+  // bottle fell somewhere else; the replan stops waffle and sends it there.
+  // Positions alternate so that each report is news; sources rotate so the
+  // classifier's flood guard (5 events per source per 10 s) does not drop any.
+  std::vector<double> event_first_ms, event_goal_ms;
+  std::string event_error;
+  for (int i = 0; i < *event_runs; ++i) {
+    // Back near the start first (never where waffle already is), so that
+    // "go to the bottle" is a drive.
+    const std::string back_text = i % 2 == 0 ? "waffle go to (1.0, 1.2)" : "waffle go to (1.1, 1.2)";
+    const auto back = Clock::now();
+    if (Status written = say(back_text); !written) return fail(written.error().message, group);
+    if (!traffic.wait_completed("waffle", back, 60s)) {
+      event_error = "event run " + std::to_string(i) + ": waffle did not complete '" + back_text + "'";
+      break;
+    }
+    const auto start = Clock::now();
+    if (Status written = say("waffle go to the bottle"); !written) return fail(written.error().message, group);
+    auto goal = traffic.wait_goal("waffle", start, false, 20s);
+    if (!goal) {
+      event_error = "event run " + std::to_string(i) + ": waffle got no goal for 'go to the bottle'";
+      break;
+    }
+    const double y = i % 2 == 0 ? 0.2 : 2.2;
+    RawEvent event;
+    event.id(unique_id("bench-event"));
+    event.source("bench-sensor-" + std::to_string(i % 10));
+    char text[96];
+    std::snprintf(text, sizeof text, "the bottle fell at (3.0, %.1f) [report %d]", y, i);
+    event.text(text);
+    event.stamp(wall_now_s());
+    Observation seen;
+    seen.object("bottle");
+    seen.relation("fell");
+    seen.support("floor");
+    seen.has_position(true);
+    seen.x(3.0);
+    seen.y(y);
+    seen.confidence(1.0);
+    event.observations().push_back(seen);
+    const auto sent = Clock::now();
+    if (Status written = events.write(event); !written) return fail(written.error().message, group);
+    auto first = traffic.wait_goal("waffle", sent, true, 20s);
+    auto replan_goal = traffic.wait_goal("waffle", sent, false, 20s);
+    if (!first || !replan_goal) {
+      event_error = "event run " + std::to_string(i) + ": no replan reached waffle's driver within 20 s of '" +
+                    event.text() + "'";
+      break;
+    }
+    event_first_ms.push_back(ms_between(sent, *first));
+    event_goal_ms.push_back(ms_between(sent, *replan_goal));
+    if (!traffic.wait_completed("waffle", *replan_goal, 60s)) {
+      event_error = "event run " + std::to_string(i) + ": waffle did not complete the replanned goal";
+      break;
+    }
+  }
+  group.stop();
+
+  const bench::Summary hop = bench::summarize(hops), rtt = bench::summarize(*trips), command = bench::summarize(command_ms),
+                       event_first = bench::summarize(event_first_ms), event_goal = bench::summarize(event_goal_ms);
+  const json command_ratio = ratio_json(command, kCommandHops, hop);
+  const json event_ratio = ratio_json(event_first, kEventHops, hop);
+  json result = {{"benchmark", "latency"},
+                 {"machine", bench::to_json(machine)},
+                 {"model", "builtin"},
+                 {"time_scale", time_scale},
+                 {"dds_round_trip_ms", bench::to_json(rtt)},
+                 {"dds_hop_ms", bench::to_json(hop)},
+                 {"command_to_first_goal_ms", bench::to_json(command)},
+                 {"command_ratio", command_ratio},
+                 {"event_to_first_driver_command_ms", bench::to_json(event_first)},
+                 {"event_to_first_goal_ms", bench::to_json(event_goal)},
+                 {"event_ratio", event_ratio},
+                 {"target_ratio_p50", 3.0}};
+  if (!event_error.empty()) result["event_error"] = event_error;
+
+  bench::Table table({"measure", "p50 ms", "p99 ms", "iqr ms", "n", "hops", "ratio p50", "ratio p99"});
+  auto row = [&](const std::string& name, const bench::Summary& s, const json* ratio) {
+    table.add({name, bench::fixed(s.p50, 3), bench::fixed(s.p99, 3), bench::fixed(s.iqr, 3), std::to_string(s.n),
+               ratio ? std::to_string((*ratio)["hops"].get<int>()) : "-",
+               ratio ? bench::fixed((*ratio)["p50"].get<double>(), 2) : "-",
+               ratio ? bench::fixed((*ratio)["p99"].get<double>(), 2) : "-"});
+  };
+  row("raw DDS round trip", rtt, nullptr);
+  row("raw DDS hop (rtt/2)", hop, nullptr);
+  row("command -> first driver goal", command, &command_ratio);
+  row("event -> first driver command", event_first, &event_ratio);
+  row("event -> first driver goal", event_goal, nullptr);
+  std::string text = "pipeline latency, builtin model; " + bench::describe(machine) + "\n" + table.render() +
+                     "target: ratio at most 3 at p50: command " + (command_ratio["p50"].get<double>() <= 3.0 ? "met" : "MISSED") +
+                     ", event " + (event_ratio["p50"].get<double>() <= 3.0 ? "met" : "MISSED") + "\n";
+  if (!event_error.empty()) text += "event path stopped early: " + event_error + "\n";
+  const int code = emit_result("latency", result, text, args->get("json"));
+  return code != 0 ? code : (event_error.empty() ? 0 : 1);
+}
+
+const bool registered = register_benchmark(
+    "latency", {kUsage, "user command / raw event to the first driver goal, against the raw DDS hop", bench_latency});
+
+}  // namespace
+}  // namespace comuros::cli

@@ -1,0 +1,244 @@
+// `comuros bench scale --robots N`: a generated team of N robots (N agents
+// and N sim drivers, each its own process, plus world sim, gateway,
+// classifier and task manager) with the builtin model. Measures
+//  - discovery: launch -> the task manager answers a probe command it holds
+//    until every robot has reported a state (the task manager's own view),
+//    and launch -> this process has seen every service ready and every robot;
+//  - idle: CPU of all children over a quiet window (% of one core), and RSS
+//    per agent and per driver (VmRSS);
+//  - dispatch to all: one command giving every robot a step -> every robot
+//    reported IN_PROGRESS (and the first driver goal of each robot).
+#include <condition_variable>
+#include <cstdio>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include "bench_processes.h"
+#include "bench_registry.h"
+#include "comuros/bench/machine.h"
+#include "comuros/bench/process_usage.h"
+#include "comuros/bench/stats.h"
+#include "comuros/bench/table.h"
+#include "comuros/bench/team_scenario.h"
+#include "comuros/clock.h"
+#include "comuros/dds/reader.h"
+#include "comuros/dds/writer.h"
+#include "comuros/ids.h"
+#include "comuros/service/args.h"
+#include "mission_observer.h"
+#include "system_launcher.h"
+
+namespace comuros::cli {
+namespace {
+
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+
+constexpr const char* kUsage = "--robots N [--idle-s S] [--timeout S] [--logs DIR] [--json FILE|-]";
+
+int usage_error(const std::string& message) {
+  std::fprintf(stderr, "comuros bench scale: %s\nusage: comuros bench scale %s\n", message.c_str(), kUsage);
+  return 2;
+}
+
+int fail(const std::string& message, const process::ProcessGroup& group) {
+  std::fprintf(stderr, "comuros bench scale: %s (logs in %s)\n", message.c_str(), group.log_dir().c_str());
+  return 1;
+}
+
+double ms_between(Clock::time_point from, Clock::time_point to) {
+  return std::chrono::duration<double, std::milli>(to - from).count();
+}
+
+// First IN_PROGRESS status and first driver goal per robot after a moment.
+class FirstArrivals {
+ public:
+  explicit FirstArrivals(dds::Participant& participant)
+      : statuses_(participant, topics::kTaskStatus, [this](const TaskStatus& status) {
+          if (status.state() == TASK_IN_PROGRESS) note(in_progress_, status.robot());
+        }),
+        goals_(participant, topics::kDriverGoal, [this](const DriverGoal& goal) { note(goals_at_, goal.robot()); }) {}
+
+  void start(Clock::time_point since) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    since_ = since;
+    in_progress_.clear();
+    goals_at_.clear();
+  }
+  // Waits until `count` robots reported IN_PROGRESS; returns the arrivals so far either way.
+  std::map<std::string, Clock::time_point> wait_in_progress(size_t count, std::chrono::milliseconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    changed_.wait_for(lock, timeout, [&] { return in_progress_.size() >= count; });
+    return in_progress_;
+  }
+  std::map<std::string, Clock::time_point> goals() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return goals_at_;
+  }
+
+ private:
+  void note(std::map<std::string, Clock::time_point>& first, const std::string& robot) {
+    const auto now = Clock::now();
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (since_ && now > *since_ && first.count(robot) == 0) {
+      first[robot] = now;
+      changed_.notify_all();
+    }
+  }
+
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::optional<Clock::time_point> since_;
+  std::map<std::string, Clock::time_point> in_progress_, goals_at_;
+  dds::Reader<TaskStatus> statuses_;
+  dds::Reader<DriverGoal> goals_;
+};
+
+int bench_scale(int argc, char** argv) {
+  auto args = service::Args::parse(argc, argv, {"robots", "idle-s", "timeout", "logs", "json"}, 3);
+  if (!args) return usage_error(args.error().message);
+  int robots = 0;
+  double idle_s = 10.0, timeout_s = 180.0;
+  try {
+    robots = std::stoi(args->get("robots", "0"));
+    idle_s = std::stod(args->get("idle-s", "10"));
+    timeout_s = std::stod(args->get("timeout", "180"));
+  } catch (const std::exception&) {
+    return usage_error("--robots, --idle-s and --timeout take numbers");
+  }
+  if (robots < 1 || robots > 500) return usage_error("--robots N: a team of 1 to 500 robots is required");
+  if (idle_s < 1.0) return usage_error("--idle-s: at least 1 s");
+  const auto timeout = std::chrono::milliseconds(static_cast<int64_t>(timeout_s * 1000));
+  const bench::MachineInfo machine = bench::machine_info();
+
+  process::ProcessGroup group(bench_log_dir("scale", args->get("logs")));
+  auto dir = bench::write_team_scenario(group.log_dir() / "scenario", {robots, "diff_drive"});
+  if (!dir) return fail(dir.error().message, group);
+  auto scenario = scenario::load((*dir / "scenario.json").string());
+  if (!scenario) return fail(scenario.error().message, group);
+
+  const dds::ParticipantOptions options = bench_participant_options("scale");
+  dds::Participant participant(options);
+  MissionObserver observer(participant, {});
+  FirstArrivals arrivals(participant);
+  dds::Writer<UserCommand> commands(participant, topics::kUserCommand);
+  auto send = [&](const std::string& text) -> Expected<UserCommand> {
+    UserCommand command;
+    command.id(unique_id("bench"));
+    command.kind(COMMAND_SAY);
+    command.source("user");
+    command.text(text);
+    command.stamp(wall_now_s());
+    if (Status written = commands.write(command); !written) return written.error();
+    return command;
+  };
+  auto answer_to = [&](const std::string& id) -> std::optional<ChatRecord> {
+    for (const ChatRecord& record : observer.chat()) {
+      if (record.role == "task_manager" && record.ref == id) return record;
+    }
+    return std::nullopt;
+  };
+
+  // Discovery. The task manager holds a command until every robot reported
+  // (at most its --robot-wait, 10 s), so its answer to a probe sent at once
+  // marks when it saw all N.
+  const auto launch = Clock::now();
+  SystemOptions system{(*dir / "scenario.json").string(), "builtin", bench_child_env(options)};
+  if (Status started = start_system(group, *scenario, system); !started) return fail(started.error().message, group);
+  const double spawn_ms = ms_between(launch, Clock::now());
+  if (!commands.wait_for_readers(1, timeout)) return fail("the task manager's command reader never matched", group);
+  auto probe = send("hello");
+  if (!probe) return fail(probe.error().message, group);
+  std::optional<ChatRecord> probe_answer;
+  while (!(probe_answer = answer_to(probe->id())) && Clock::now() - launch < timeout) std::this_thread::sleep_for(20ms);
+  if (!probe_answer) return fail("the task manager did not answer the probe command", group);
+  const double tm_sees_all_ms = ms_between(launch, Clock::now());
+  std::string tm_missing;
+  for (const ChatRecord& record : observer.chat()) {
+    if (record.role == "task_manager" && record.text.find("planning without them") != std::string::npos) tm_missing = record.text;
+  }
+  if (Status ready = wait_until_ready(group, observer, *scenario, timeout, [] { return true; }); !ready) {
+    return fail(ready.error().message, group);
+  }
+  const double all_ready_ms = ms_between(launch, Clock::now());
+
+  // Idle: nothing to do; every child's CPU over the window, and memory.
+  std::this_thread::sleep_for(2s);  // let start-up work (discovery bursts) end
+  std::map<pid_t, double> cpu_before;
+  for (const process::Child& child : group.children()) cpu_before[child.pid] = bench::cpu_seconds(child.pid).value_or(0.0);
+  const auto idle_start = Clock::now();
+  std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int64_t>(idle_s * 1000)));
+  const double idle_window_s = ms_between(idle_start, Clock::now()) / 1000.0;
+  double idle_cpu_s = 0.0;
+  std::vector<double> agent_rss_mb, driver_rss_mb;
+  json services_rss = json::object();
+  for (const process::Child& child : group.children()) {
+    idle_cpu_s += bench::cpu_seconds(child.pid).value_or(cpu_before[child.pid]) - cpu_before[child.pid];
+    const double mb = static_cast<double>(bench::rss_kb(child.pid).value_or(0)) / 1024.0;
+    if (child.name.rfind("robot-agent/", 0) == 0) agent_rss_mb.push_back(mb);
+    else if (child.name.rfind("driver-sim/", 0) == 0) driver_rss_mb.push_back(mb);
+    else services_rss[child.name] = mb;
+  }
+  const double idle_cpu_percent = 100.0 * idle_cpu_s / idle_window_s;
+
+  // Dispatch to all: one command, one clause per robot.
+  std::string text;
+  for (const scenario::RobotSpec& robot : scenario->robots) text += (text.empty() ? "" : "; ") + robot.name + " go to dock_1";
+  arrivals.start(Clock::now());
+  const auto dispatch_start = Clock::now();
+  auto dispatch = send(text);
+  if (!dispatch) return fail(dispatch.error().message, group);
+  const auto in_progress = arrivals.wait_in_progress(static_cast<size_t>(robots), timeout);
+  const auto goals = arrivals.goals();
+  std::vector<double> in_progress_ms, goal_ms;
+  for (const auto& [robot, at] : in_progress) in_progress_ms.push_back(ms_between(dispatch_start, at));
+  for (const auto& [robot, at] : goals) goal_ms.push_back(ms_between(dispatch_start, at));
+  const std::optional<ChatRecord> dispatch_answer = answer_to(dispatch->id());
+  group.stop();
+
+  const bench::Summary agents = bench::summarize(agent_rss_mb), drivers = bench::summarize(driver_rss_mb),
+                       progress = bench::summarize(in_progress_ms), first_goals = bench::summarize(goal_ms);
+  const bool all_in_progress = in_progress.size() == static_cast<size_t>(robots);
+  json result = {{"benchmark", "scale"},
+                 {"machine", bench::to_json(machine)},
+                 {"robots", robots},
+                 {"processes", group.children().size()},
+                 {"spawn_ms", spawn_ms},
+                 {"discovery",
+                  {{"task_manager_sees_all_ms", tm_sees_all_ms},
+                   {"task_manager_gave_up_waiting", !tm_missing.empty()},
+                   {"all_ready_ms", all_ready_ms}}},
+                 {"idle", {{"window_s", idle_window_s}, {"cpu_percent_of_one_core", idle_cpu_percent}}},
+                 {"rss_mb", {{"agent", bench::to_json(agents)}, {"driver", bench::to_json(drivers)}, {"services", services_rss}}},
+                 {"dispatch_to_all",
+                  {{"robots_in_progress", in_progress.size()},
+                   {"all_in_progress", all_in_progress},
+                   {"all_in_progress_ms", all_in_progress ? progress.max : -1.0},
+                   {"in_progress_ms", bench::to_json(progress)},
+                   {"first_driver_goal_ms", bench::to_json(first_goals)},
+                   {"answer", dispatch_answer ? dispatch_answer->text.substr(0, 300) : ""}}},
+                 {"targets_at_100",
+                  {{"discovery_s", 10}, {"dispatch_to_all_ms", 200}, {"rss_per_agent_mb", 25}, {"idle_cpu_percent", 5}}}};
+  if (!tm_missing.empty()) result["discovery"]["task_manager_message"] = tm_missing;
+
+  bench::Table table({"measure", "value", "target (N=100)"});
+  table.add({"processes", std::to_string(group.children().size()), "-"});
+  table.add({"task manager sees all N", bench::fixed(tm_sees_all_ms / 1000.0, 2) + " s" + (tm_missing.empty() ? "" : " (gave up)"), "< 10 s"});
+  table.add({"all services + robots ready", bench::fixed(all_ready_ms / 1000.0, 2) + " s", "-"});
+  table.add({"dispatch to all IN_PROGRESS", all_in_progress ? bench::fixed(progress.max, 1) + " ms" : std::to_string(in_progress.size()) + "/" + std::to_string(robots) + " robots", "< 200 ms"});
+  table.add({"  median robot IN_PROGRESS", bench::fixed(progress.p50, 1) + " ms", "-"});
+  table.add({"  first driver goal p50/max", bench::fixed(first_goals.p50, 1) + " / " + bench::fixed(first_goals.max, 1) + " ms", "-"});
+  table.add({"RSS per agent p50/max", bench::fixed(agents.p50, 1) + " / " + bench::fixed(agents.max, 1) + " MB", "< 25 MB"});
+  table.add({"RSS per driver p50/max", bench::fixed(drivers.p50, 1) + " / " + bench::fixed(drivers.max, 1) + " MB", "-"});
+  table.add({"idle CPU, whole system", bench::fixed(idle_cpu_percent, 1) + " % of one core", "< 5 %"});
+  const std::string out = "scale, " + std::to_string(robots) + " robots, builtin model; " + bench::describe(machine) + "\n" + table.render();
+  return emit_result("scale", result, out, args->get("json"));
+}
+
+const bool registered = register_benchmark(
+    "scale", {kUsage, "N agents + N drivers as processes: discovery, dispatch to all, RSS, idle CPU", bench_scale});
+
+}  // namespace
+}  // namespace comuros::cli
