@@ -100,10 +100,12 @@ int bench_gateway(int argc, char** argv) {
   if (!fast_url) return fail(fast_url.error().message);
   auto slow_url = start_fake(group, "fake-llm-slow", *slow_ms);
   if (!slow_url) return fail(slow_url.error().message);
-  (*config)["routes"] = {{"planner", {{"models", {"openai:fake@" + *fast_url}}}},
-                         {"classifier", {{"models", {"openai:fake-slow@" + *slow_url}}}},
-                         {"robot_code", {{"models", {"builtin"}}}},
-                         {"vision", {{"models", json::array()}}}};
+  json routes = json::object();
+  routes["planner"]["models"] = json::array({"openai:fake@" + *fast_url});
+  routes["classifier"]["models"] = json::array({"openai:fake-slow@" + *slow_url});
+  routes["robot_code"]["models"] = json::array({"builtin"});
+  routes["vision"]["models"] = json::array();
+  (*config)["routes"] = routes;
   (*config)["cache"]["enabled"] = false;
   (*config)["audit_log"] = (group.log_dir() / "audit.jsonl").string();
   const int workers = config->value("workers", 16);
@@ -111,12 +113,12 @@ int bench_gateway(int argc, char** argv) {
   std::ofstream(gateway_config) << config->dump(1) << "\n";
 
   const dds::ParticipantOptions options = bench_participant_options("gateway");
-  auto gateway = group.start({"llm-gateway", process::executable_dir() / "comuros-llm-gateway",
+  auto gateway_child = group.start({"llm-gateway", process::executable_dir() / "comuros-llm-gateway",
                               {"--config", gateway_config.string()}, bench_child_env(options)});
-  if (!gateway) return fail(gateway.error().message);
+  if (!gateway_child) return fail(gateway_child.error().message);
   dds::Participant participant(options);
   dds::Requester<LlmRequest, LlmReply> requester(participant, topics::kLlmRequest, topics::kLlmReply, "bench-gateway");
-  if (!requester.wait_for_service(20s)) return fail("the gateway did not come up within 20 s (log " + gateway->log.string() + ")");
+  if (!requester.wait_for_service(20s)) return fail("the gateway did not come up within 20 s (log " + gateway_child->log.string() + ")");
 
   const json messages = json::array({{{"role", "system"}, {"content", "You are a benchmark. Answer ok."}},
                                      {{"role", "user"}, {"content", "Say ok."}}});

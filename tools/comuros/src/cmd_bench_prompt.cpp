@@ -27,7 +27,7 @@ namespace comuros::cli {
 namespace {
 
 using nlohmann::json;
-namespace tm = task_manager;
+namespace tmgr = task_manager;
 
 constexpr const char* kUsage = "[--turns 1,10,100] [--teams 3,20,106] [--team-turns N] [--scenario S] [--json FILE|-]";
 
@@ -55,7 +55,7 @@ Expected<std::vector<int>> int_list(const std::string& text, const std::string& 
 
 // One turn of a mission's chat: the user's command, the task manager's plan
 // answer and the robot's completion report, worded like the original's logs.
-std::vector<tm::ChatTurn> turn_messages(int index, const std::string& robot) {
+std::vector<tmgr::ChatTurn> turn_messages(int index, const std::string& robot) {
   const std::string place = index % 2 == 0 ? "dock_1" : "dock_2";
   const std::string goal = "g" + std::to_string(index);
   return {{"user", "user", robot + " go to " + place},
@@ -74,26 +74,26 @@ struct Point {
 // The planning request after `turns` earlier turns: each earlier command is a
 // completed goal with one completed step (what the mission holds by then),
 // and the chat history holds its three messages.
-Point measure(const scenario::Scenario& scenario, int turns, const tm::HistoryLimits& limits) {
-  tm::Belief belief(scenario, true);
-  tm::PlanningInput input;
+Point measure(const scenario::Scenario& scenario, int turns, const tmgr::HistoryLimits& limits) {
+  tmgr::Belief belief(scenario, true);
+  tmgr::PlanningInput input;
   input.robots = belief.robots_json([](const std::string&) { return std::string(); });
   input.objects = belief.objects_json();
   input.places = scenario::places_json(scenario);
   input.scenario_rules = scenario.task_specific_rules;
   input.scenario_rules.insert(input.scenario_rules.end(), scenario.task_replanning_rules.begin(),
                               scenario.task_replanning_rules.end());
-  tm::ChatHistory history(limits);
-  std::vector<tm::ChatTurn> all;
+  tmgr::ChatHistory history(limits);
+  std::vector<tmgr::ChatTurn> all;
   for (int i = 1; i <= turns; ++i) {
     const std::string robot = scenario.robots[static_cast<size_t>(i) % scenario.robots.size()].name;
     const std::string goal = "g" + std::to_string(i);
     const auto messages = turn_messages(i, robot);
-    input.goals.push_back({{"id", goal}, {"text", messages[0].text}, {"assignees", {robot}},
+    input.goals.push_back({{"id", goal}, {"text", messages[0].text}, {"assignees", json::array({robot})},
                            {"classification", "independent"}, {"status", "COMPLETED"}});
-    input.steps.push_back({{"id", goal + ".s1"}, {"goal", goal}, {"kind", "task"}, {"assignees", {robot}},
+    input.steps.push_back({{"id", goal + ".s1"}, {"goal", goal}, {"kind", "task"}, {"assignees", json::array({robot})},
                            {"task", messages[0].text.substr(robot.size() + 1)}, {"status", "COMPLETED"}});
-    for (const tm::ChatTurn& message : messages) {
+    for (const tmgr::ChatTurn& message : messages) {
       history.add(message);
       all.push_back(message);
     }
@@ -104,11 +104,11 @@ Point measure(const scenario::Scenario& scenario, int turns, const tm::HistoryLi
   Point point;
   point.turns = turns;
   point.robots = static_cast<int>(scenario.robots.size());
-  const json ours = tm::planning_messages(input);
+  const json ours = tmgr::planning_messages(input);
   // Structured outputs send the schema with the request: counted as prompt.
-  point.ours_json_chars = bench::message_chars(ours) + tm::plan_schema().dump().size();
-  point.ours_json = bench::estimate_message_tokens(ours) + bench::estimate_tokens(tm::plan_schema().dump());
-  point.ours_text = bench::estimate_message_tokens(tm::text_planning_messages(input));
+  point.ours_json_chars = bench::message_chars(ours) + tmgr::plan_schema().dump().size();
+  point.ours_json = bench::estimate_message_tokens(ours) + bench::estimate_tokens(tmgr::plan_schema().dump());
+  point.ours_text = bench::estimate_message_tokens(tmgr::text_planning_messages(input));
   const json original = bench::original_planning_messages(input, all);
   point.original_chars = bench::message_chars(original);
   point.original = bench::estimate_message_tokens(original);
@@ -139,7 +139,7 @@ int bench_prompt(int argc, char** argv) {
   const std::string scenario_spec = args->get("scenario", "hardware_experiment");
   auto base = scenario::load(scenario_spec);
   if (!base) return usage_error(base.error().message);
-  const tm::HistoryLimits limits;  // the task manager's defaults (--history-turns 20)
+  const tmgr::HistoryLimits limits;  // the task manager's defaults (--history-turns 20)
 
   json history_series = json::array();
   bench::Table table({"series", "turns", "robots", "ours json", "ours text", "original", "ours/original", "vs first"});

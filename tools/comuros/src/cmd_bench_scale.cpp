@@ -136,7 +136,8 @@ int bench_scale(int argc, char** argv) {
   };
   auto answer_to = [&](const std::string& id) -> std::optional<ChatRecord> {
     for (const ChatRecord& record : observer.chat()) {
-      if (record.role == "task_manager" && record.ref == id) return record;
+      // "Waiting for ... to report a state" is the hold notice, not the answer.
+      if (record.role == "task_manager" && record.ref == id && record.text.rfind("Waiting for ", 0) != 0) return record;
     }
     return std::nullopt;
   };
