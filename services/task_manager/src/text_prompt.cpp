@@ -61,7 +61,9 @@ std::string robot_lines(const json& robots) {
 json text_planning_messages(const PlanningInput& input) {
   std::string user = "Robots:\n" + robot_lines(input.robots) + "\n";
   user += "Objects: " + input.objects.dump() + "\nPlaces: " + input.places.dump() + "\n\n";
-  user += "Task status (goals): " + input.goals.dump() + "\nTask status (steps): " + input.steps.dump() + "\n\n";
+  const RecentGoals recent = recent_goals(input);
+  if (recent.omitted > 0) user += std::to_string(recent.omitted) + " older finished goals are not listed.\n";
+  user += "Task status (goals): " + recent.goals.dump() + "\nTask status (steps): " + recent.steps.dump() + "\n\n";
   if (!input.scenario_rules.empty()) {
     user += "Task specific and replanning rules:\n";
     for (const std::string& rule : input.scenario_rules) user += "- " + rule + "\n";

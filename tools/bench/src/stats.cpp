@@ -40,10 +40,10 @@ nlohmann::json to_json(const Summary& summary) {
           {"mean", summary.mean}, {"stddev", summary.stddev}, {"iqr", summary.iqr}};
 }
 
-std::string brief(const Summary& summary, const char* format) {
-  auto number = [format](double value) {
+std::string brief(const Summary& summary, int decimals) {
+  auto number = [decimals](double value) {
     char buffer[64];
-    std::snprintf(buffer, sizeof buffer, format, value);
+    std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
     return std::string(buffer);
   };
   return "p50 " + number(summary.p50) + " p99 " + number(summary.p99) + " (n " + std::to_string(summary.n) + ", iqr " +

@@ -7,8 +7,11 @@
 #pragma once
 
 #include <chrono>
+#include <map>
+#include <string>
 #include <vector>
 
+#include "comuros/dds/participant.h"
 #include "comuros/dds/topics.h"
 #include "comuros/expected.h"
 #include "comuros/process/process_group.h"

@@ -67,7 +67,7 @@ struct GatewayConfig {
   CacheSettings cache;
   int repair_rounds = 1;  // re-asks after a reply that does not match the schema
   bool strict_schema = true;  // json_schema.strict for OpenAI-style providers
-  size_t workers = 16;    // requests handled at the same time
+  size_t workers = 32;    // requests handled at the same time (32 concurrent slow calls take one call's time)
   std::string audit_log;  // JSON-lines file of every exchange; "" = none; {uid} and {pid} are filled in
   std::map<std::string, Price> prices;  // by model name as configured
 };

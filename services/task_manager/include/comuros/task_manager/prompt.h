@@ -5,6 +5,7 @@
 // as structured JSON for the builtin model.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,17 @@ struct PlanningInput {
   nlohmann::json intents = nlohmann::json::array();
   bool humans = false;                      // a person ("human") may take steps no robot can do
 };
+
+// What the prompts list of the mission: every unfinished goal and the 10 most
+// recent finished (COMPLETED/CANCELLED) ones, with their steps; `omitted`
+// older finished goals are only counted, so the prompt does not grow with the
+// mission. (The builtin model's context_json keeps everything.)
+struct RecentGoals {
+  nlohmann::json goals = nlohmann::json::array();
+  nlohmann::json steps = nlohmann::json::array();
+  size_t omitted = 0;
+};
+RecentGoals recent_goals(const PlanningInput& input);
 
 nlohmann::json planning_context(const PlanningInput& input);
 nlohmann::json planning_messages(const PlanningInput& input);

@@ -23,7 +23,7 @@ Summary summarize(std::vector<double> values);
 
 // {"n", "min", "p50", "p90", "p99", "max", "mean", "stddev", "iqr"}
 nlohmann::json to_json(const Summary& summary);
-// "p50 1.23 p99 4.56 (n 200, iqr 0.10)" with the given number format, e.g. "%.2f".
-std::string brief(const Summary& summary, const char* format = "%.3f");
+// "p50 1.230 p99 4.560 (n 200, iqr 0.100)" with `decimals` digits after the point.
+std::string brief(const Summary& summary, int decimals = 3);
 
 }  // namespace comuros::bench
