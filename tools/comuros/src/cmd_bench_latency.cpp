@@ -8,11 +8,15 @@
 // Hops on the critical path (each one DDS write -> read between processes):
 //  command: user_command, llm request + reply (planner), task_assignment,
 //           llm request + reply (robot_code), driver goal                  = 7
-//  event:   raw event, llm request + reply (classifier), classified event,
-//           llm request + reply (planner), task_assignment, driver cancel  = 8
+//  event:   (from the raw event's arrival) llm request + reply (classifier),
+//           classified event, llm request + reply (planner), task_assignment,
+//           driver cancel                                                  = 7
 //           (the replan's first step stops the robot: its driver message is
 //           the cancel; the first driver *goal* of the replan comes after the
 //           stop is reported done, and is measured too)
+// The event is the paper's: the green object falls off the quadruped (the
+// world sim's scripted disruption) and burger's camera driver reports it.
+// That happens once per mission, so each event run starts a fresh system.
 #include <condition_variable>
 #include <cstdio>
 #include <mutex>
@@ -40,7 +44,7 @@ using namespace std::chrono_literals;
 
 constexpr const char* kUsage = "[--runs N] [--event-runs N] [--pings N] [--time-scale X] [--logs DIR] [--json FILE|-]";
 constexpr int kCommandHops = 7;
-constexpr int kEventHops = 8;
+constexpr int kEventHops = 7;
 
 int usage_error(const std::string& message) {
   std::fprintf(stderr, "comuros bench latency: %s\nusage: comuros bench latency %s\n", message.c_str(), kUsage);
@@ -79,9 +83,18 @@ class DriverTraffic {
                  [this](const DriverCancel& cancel) { add(cancel_arrivals_, cancel.robot()); }),
         statuses_(participant, topics::kTaskStatus, [this](const TaskStatus& status) {
           if (status.state() == TASK_COMPLETED) add(completions_, status.robot());
-        }) {}
+        }),
+        raw_events_(participant, topics::kRawEvent, [this](const RawEvent& event) { add(raw_event_arrivals_, event.source()); }) {}
 
-  // The first goal (or cancel, with `or_cancel`) for `robot` that arrived after `since`.
+  // The first raw event (from any source) that arrived after `since`.
+  std::optional<Clock::time_point> wait_raw_event(Clock::time_point since, std::chrono::milliseconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    std::optional<Clock::time_point> found;
+    changed_.wait_for(lock, timeout, [&] { return (found = first_after(raw_event_arrivals_, "", since)).has_value(); });
+    return found;
+  }
+
+  // The first goal (or cancel, with `or_cancel`) for `robot` ("" = any) that arrived after `since`.
   std::optional<Clock::time_point> wait_goal(const std::string& robot, Clock::time_point since, bool or_cancel,
                                              std::chrono::milliseconds timeout) {
     std::unique_lock<std::mutex> lock(mutex_);
@@ -112,24 +125,31 @@ class DriverTraffic {
   static std::optional<Clock::time_point> first_after(const std::vector<Arrival>& list, const std::string& robot,
                                                       Clock::time_point since) {
     for (const Arrival& arrival : list) {
-      if (arrival.robot == robot && arrival.at > since) return arrival.at;
+      if ((robot.empty() || arrival.robot == robot) && arrival.at > since) return arrival.at;
     }
     return std::nullopt;
   }
 
   std::mutex mutex_;
   std::condition_variable changed_;
-  std::vector<Arrival> goal_arrivals_, cancel_arrivals_, completions_;
+  std::vector<Arrival> goal_arrivals_, cancel_arrivals_, completions_, raw_event_arrivals_;
   dds::Reader<DriverGoal> goals_;
   dds::Reader<DriverCancel> cancels_;
   dds::Reader<TaskStatus> statuses_;
+  dds::Reader<RawEvent> raw_events_;
 };
+
+std::string verdict(const json& ratio) {
+  if (!ratio["p50"].is_number()) return "not measured";
+  return ratio["p50"].get<double>() <= 3.0 ? "met" : "MISSED";
+}
 
 double ms_between(Clock::time_point from, Clock::time_point to) {
   return std::chrono::duration<double, std::milli>(to - from).count();
 }
 
 json ratio_json(const bench::Summary& pipeline, int hops, const bench::Summary& hop) {
+  if (pipeline.n == 0) return {{"hops", hops}, {"p50", nullptr}, {"p99", nullptr}};
   return {{"hops", hops},
           {"p50", pipeline.p50 / (hops * hop.p50)},
           {"p99", pipeline.p99 / (hops * hop.p99)}};
@@ -140,7 +160,8 @@ int bench_latency(int argc, char** argv) {
   if (!args) return usage_error(args.error().message);
   auto runs = integer(*args, "runs", 200, 1, 100000);
   if (!runs) return usage_error(runs.error().message);
-  auto event_runs = integer(*args, "event-runs", *runs, 0, 100000);
+  // Each event run starts a whole system (a few seconds): fewer by default.
+  auto event_runs = integer(*args, "event-runs", 20, 0, 100000);
   if (!event_runs) return usage_error(event_runs.error().message);
   auto pings = integer(*args, "pings", 1000, 10, 1000000);
   if (!pings) return usage_error(pings.error().message);
@@ -199,63 +220,62 @@ int bench_latency(int argc, char** argv) {
     if (!traffic.wait_completed("waffle", *goal, 60s)) return fail("run " + std::to_string(i) + ": waffle did not complete '" + text + "'", group);
   }
 
-  // Event path: while waffle drives to the bottle, a sensor reports that the
-  // bottle fell somewhere else; the replan stops waffle and sends it there.
-  // Positions alternate so that each report is news; sources rotate so the
-  // classifier's flood guard (5 events per source per 10 s) does not drop any.
+  group.stop();
+
+  // Event path: a fresh system per run (own partition, own logs); the demo's
+  // two commands; the quadruped drops the object 1.5 m into its carry;
+  // burger's driver reports it on comuros/event/raw.
   std::vector<double> event_first_ms, event_goal_ms;
   std::string event_error;
-  for (int i = 0; i < *event_runs; ++i) {
-    // Back near the start first (never where waffle already is), so that
-    // "go to the bottle" is a drive.
-    const std::string back_text = i % 2 == 0 ? "waffle go to (1.0, 1.2)" : "waffle go to (1.1, 1.2)";
-    const auto back = Clock::now();
-    if (Status written = say(back_text); !written) return fail(written.error().message, group);
-    if (!traffic.wait_completed("waffle", back, 60s)) {
-      event_error = "event run " + std::to_string(i) + ": waffle did not complete '" + back_text + "'";
+  for (int i = 0; i < *event_runs && event_error.empty(); ++i) {
+    dds::ParticipantOptions run_options = options;
+    run_options.partition = options.partition + "-event-" + std::to_string(i);
+    auto run_env = env;
+    run_env["COMUROS_PARTITION"] = run_options.partition;
+    dds::Participant run_participant(run_options);
+    MissionObserver run_observer(run_participant, {});
+    DriverTraffic run_traffic(run_participant);
+    dds::Writer<UserCommand> run_commands(run_participant, topics::kUserCommand);
+    process::ProcessGroup run_group(group.log_dir() / ("event-" + std::to_string(i)));
+    const std::string where = "event run " + std::to_string(i) + ": ";
+    if (Status started = start_system(run_group, *scenario, {"hardware_experiment", "builtin", run_env}); !started) {
+      event_error = where + started.error().message;
+      break;
+    }
+    if (Status ready = wait_until_ready(run_group, run_observer, *scenario, 60s, [] { return true; }); !ready) {
+      event_error = where + ready.error().message;
+      break;
+    }
+    if (!run_commands.wait_for_readers(1, 10s)) {
+      event_error = where + "the task manager did not match";
       break;
     }
     const auto start = Clock::now();
-    if (Status written = say("waffle go to the bottle"); !written) return fail(written.error().message, group);
-    auto goal = traffic.wait_goal("waffle", start, false, 20s);
-    if (!goal) {
-      event_error = "event run " + std::to_string(i) + ": waffle got no goal for 'go to the bottle'";
+    for (const char* text : {"waffle go to the bottle", "robot_dog carry the green object on your back to (4, 0)"}) {
+      UserCommand command;
+      command.id(unique_id("bench"));
+      command.kind(COMMAND_SAY);
+      command.source("user");
+      command.text(text);
+      command.stamp(wall_now_s());
+      if (Status written = run_commands.write(command); !written) event_error = where + written.error().message;
+    }
+    auto raw = run_traffic.wait_raw_event(start, 60s);
+    if (!raw) {
+      event_error = where + "no raw event within 60 s (the object did not fall, or burger did not see it; logs in " +
+                    run_group.log_dir().string() + ")";
       break;
     }
-    const double y = i % 2 == 0 ? 0.2 : 2.2;
-    RawEvent event;
-    event.id(unique_id("bench-event"));
-    event.source("bench-sensor-" + std::to_string(i % 10));
-    char text[96];
-    std::snprintf(text, sizeof text, "the bottle fell at (3.0, %.1f) [report %d]", y, i);
-    event.text(text);
-    event.stamp(wall_now_s());
-    Observation seen;
-    seen.object("bottle");
-    seen.relation("fell");
-    seen.support("floor");
-    seen.has_position(true);
-    seen.x(3.0);
-    seen.y(y);
-    seen.confidence(1.0);
-    event.observations().push_back(seen);
-    const auto sent = Clock::now();
-    if (Status written = events.write(event); !written) return fail(written.error().message, group);
-    auto first = traffic.wait_goal("waffle", sent, true, 20s);
-    auto replan_goal = traffic.wait_goal("waffle", sent, false, 20s);
+    auto first = run_traffic.wait_goal("", *raw, true, 20s);
+    auto replan_goal = run_traffic.wait_goal("", *raw, false, 20s);
     if (!first || !replan_goal) {
-      event_error = "event run " + std::to_string(i) + ": no replan reached waffle's driver within 20 s of '" +
-                    event.text() + "'";
+      event_error = where + "no replan reached a driver within 20 s of the raw event (logs in " + run_group.log_dir().string() + ")";
       break;
     }
-    event_first_ms.push_back(ms_between(sent, *first));
-    event_goal_ms.push_back(ms_between(sent, *replan_goal));
-    if (!traffic.wait_completed("waffle", *replan_goal, 60s)) {
-      event_error = "event run " + std::to_string(i) + ": waffle did not complete the replanned goal";
-      break;
-    }
+    event_first_ms.push_back(ms_between(*raw, *first));
+    event_goal_ms.push_back(ms_between(*raw, *replan_goal));
+    run_group.stop();
   }
-  group.stop();
 
   const bench::Summary hop = bench::summarize(hops), rtt = bench::summarize(*trips), command = bench::summarize(command_ms),
                        event_first = bench::summarize(event_first_ms), event_goal = bench::summarize(event_goal_ms);
@@ -279,8 +299,8 @@ int bench_latency(int argc, char** argv) {
   auto row = [&](const std::string& name, const bench::Summary& s, const json* ratio) {
     table.add({name, bench::fixed(s.p50, 3), bench::fixed(s.p99, 3), bench::fixed(s.iqr, 3), std::to_string(s.n),
                ratio ? std::to_string((*ratio)["hops"].get<int>()) : "-",
-               ratio ? bench::fixed((*ratio)["p50"].get<double>(), 2) : "-",
-               ratio ? bench::fixed((*ratio)["p99"].get<double>(), 2) : "-"});
+               ratio && (*ratio)["p50"].is_number() ? bench::fixed((*ratio)["p50"].get<double>(), 2) : "-",
+               ratio && (*ratio)["p99"].is_number() ? bench::fixed((*ratio)["p99"].get<double>(), 2) : "-"});
   };
   row("raw DDS round trip", rtt, nullptr);
   row("raw DDS hop (rtt/2)", hop, nullptr);
@@ -288,8 +308,7 @@ int bench_latency(int argc, char** argv) {
   row("event -> first driver command", event_first, &event_ratio);
   row("event -> first driver goal", event_goal, nullptr);
   std::string text = "pipeline latency, builtin model; " + bench::describe(machine) + "\n" + table.render() +
-                     "target: ratio at most 3 at p50: command " + (command_ratio["p50"].get<double>() <= 3.0 ? "met" : "MISSED") +
-                     ", event " + (event_ratio["p50"].get<double>() <= 3.0 ? "met" : "MISSED") + "\n";
+                     "target: ratio at most 3 at p50: command " + verdict(command_ratio) + ", event " + verdict(event_ratio) + "\n";
   if (!event_error.empty()) text += "event path stopped early: " + event_error + "\n";
   const int code = emit_result("latency", result, text, args->get("json"));
   return code != 0 ? code : (event_error.empty() ? 0 : 1);

@@ -8,6 +8,7 @@
 //    per agent and per driver (VmRSS);
 //  - dispatch to all: one command giving every robot a step -> every robot
 //    reported IN_PROGRESS (and the first driver goal of each robot).
+#include <algorithm>
 #include <condition_variable>
 #include <cstdio>
 #include <map>
@@ -175,12 +176,22 @@ int bench_scale(int argc, char** argv) {
   double idle_cpu_s = 0.0;
   std::vector<double> agent_rss_mb, driver_rss_mb;
   json services_rss = json::object();
+  std::map<std::string, double> idle_cpu_by_kind;  // % of one core: agents, drivers, each service
   for (const process::Child& child : group.children()) {
-    idle_cpu_s += bench::cpu_seconds(child.pid).value_or(cpu_before[child.pid]) - cpu_before[child.pid];
+    const double used = bench::cpu_seconds(child.pid).value_or(cpu_before[child.pid]) - cpu_before[child.pid];
+    idle_cpu_s += used;
     const double mb = static_cast<double>(bench::rss_kb(child.pid).value_or(0)) / 1024.0;
-    if (child.name.rfind("robot-agent/", 0) == 0) agent_rss_mb.push_back(mb);
-    else if (child.name.rfind("driver-sim/", 0) == 0) driver_rss_mb.push_back(mb);
-    else services_rss[child.name] = mb;
+    std::string kind = child.name;
+    if (child.name.rfind("robot-agent/", 0) == 0) {
+      agent_rss_mb.push_back(mb);
+      kind = "agents";
+    } else if (child.name.rfind("driver-sim/", 0) == 0) {
+      driver_rss_mb.push_back(mb);
+      kind = "drivers";
+    } else {
+      services_rss[child.name] = mb;
+    }
+    idle_cpu_by_kind[kind] += 100.0 * used / std::max(idle_window_s, 1e-3);
   }
   const double idle_cpu_percent = 100.0 * idle_cpu_s / idle_window_s;
 
@@ -211,7 +222,7 @@ int bench_scale(int argc, char** argv) {
                   {{"task_manager_sees_all_ms", tm_sees_all_ms},
                    {"task_manager_gave_up_waiting", !tm_missing.empty()},
                    {"all_ready_ms", all_ready_ms}}},
-                 {"idle", {{"window_s", idle_window_s}, {"cpu_percent_of_one_core", idle_cpu_percent}}},
+                 {"idle", {{"window_s", idle_window_s}, {"cpu_percent_of_one_core", idle_cpu_percent}, {"cpu_percent_by_kind", idle_cpu_by_kind}}},
                  {"rss_mb", {{"agent", bench::to_json(agents)}, {"driver", bench::to_json(drivers)}, {"services", services_rss}}},
                  {"dispatch_to_all",
                   {{"robots_in_progress", in_progress.size()},
@@ -234,6 +245,7 @@ int bench_scale(int argc, char** argv) {
   table.add({"RSS per agent p50/max", bench::fixed(agents.p50, 1) + " / " + bench::fixed(agents.max, 1) + " MB", "< 25 MB"});
   table.add({"RSS per driver p50/max", bench::fixed(drivers.p50, 1) + " / " + bench::fixed(drivers.max, 1) + " MB", "-"});
   table.add({"idle CPU, whole system", bench::fixed(idle_cpu_percent, 1) + " % of one core", "< 5 %"});
+  for (const auto& [kind, percent] : idle_cpu_by_kind) table.add({"  idle CPU " + kind, bench::fixed(percent, 1) + " %", "-"});
   const std::string out = "scale, " + std::to_string(robots) + " robots, builtin model; " + bench::describe(machine) + "\n" + table.render();
   return emit_result("scale", result, out, args->get("json"));
 }
