@@ -123,7 +123,25 @@ struct DriverNode::Impl {
     world_seen.notify_all();
   }
 
+  // Same pose, descriptors, load and battery (the stamp aside).
+  static bool same_state(const DriverState& a, const DriverState& b) {
+    bool same = a.pose().x() == b.pose().x() && a.pose().y() == b.pose().y() && a.pose().theta() == b.pose().theta() &&
+                a.carrying() == b.carrying() && a.holding() == b.holding() && a.battery() == b.battery() &&
+                a.descriptors().size() == b.descriptors().size();
+    for (std::size_t i = 0; same && i < a.descriptors().size(); ++i) {
+      same = a.descriptors()[i].key() == b.descriptors()[i].key() && a.descriptors()[i].value() == b.descriptors()[i].value();
+    }
+    return same;
+  }
+
+  // Checked every 100 ms, written when it changed (or 1 s after the last
+  // write): an idle robot costs its readers nothing. Every agent reads every
+  // driver's state, so with N robots an unchanged state written at 10 Hz made
+  // 10 N^2 deliveries a second for nothing. The topic is transient-local, so
+  // late joiners still get the latest; liveliness is DDS's (automatic).
   void publish_states() {
+    std::optional<DriverState> last;
+    auto last_write = std::chrono::steady_clock::time_point{};
     std::unique_lock<std::mutex> lock(mutex);
     while (!stopping) {
       const double level = battery_level;
@@ -131,7 +149,15 @@ struct DriverNode::Impl {
       if (auto world = port.latest()) {
         const auto& caps = driver->capabilities();
         if (auto state = make_driver_state(*world, robot, caps.has_posture, caps.has_arm, level)) {
-          if (Status s = state_writer.write(*state); !s) spdlog::warn("{}", s.error().message);
+          const auto now = std::chrono::steady_clock::now();
+          if (!last || !same_state(*last, *state) || now - last_write >= 1s) {
+            if (Status s = state_writer.write(*state); !s) {
+              spdlog::warn("{}", s.error().message);
+            } else {
+              last = *state;
+              last_write = now;
+            }
+          }
         }
       }
       lock.lock();
