@@ -153,8 +153,18 @@ int bench_scale(int argc, char** argv) {
   if (!commands.wait_for_readers(1, timeout)) return fail("the task manager's command reader never matched", group);
   auto probe = send("hello");
   if (!probe) return fail(probe.error().message, group);
+  // Matching is asymmetric: our writer may see the task manager's reader
+  // before that reader accepts our writer, and the volatile probe is then
+  // lost. Re-send it (same id: the task manager ignores repeats) each second.
   std::optional<ChatRecord> probe_answer;
-  while (!(probe_answer = answer_to(probe->id())) && Clock::now() - launch < timeout) std::this_thread::sleep_for(20ms);
+  auto resend_at = Clock::now() + 1s;
+  while (!(probe_answer = answer_to(probe->id())) && Clock::now() - launch < timeout) {
+    if (Clock::now() >= resend_at) {
+      (void)commands.write(*probe);
+      resend_at = Clock::now() + 1s;
+    }
+    std::this_thread::sleep_for(20ms);
+  }
   if (!probe_answer) return fail("the task manager did not answer the probe command", group);
   const double tm_sees_all_ms = ms_between(launch, Clock::now());
   std::string tm_missing;
