@@ -155,13 +155,13 @@ int bench_scale(int argc, char** argv) {
   if (!probe) return fail(probe.error().message, group);
   // Matching is asymmetric: our writer may see the task manager's reader
   // before that reader accepts our writer, and the volatile probe is then
-  // lost. Re-send it (same id: the task manager ignores repeats) each second.
+  // lost. Re-send it (same id: the task manager ignores repeats) every 200 ms.
   std::optional<ChatRecord> probe_answer;
-  auto resend_at = Clock::now() + 1s;
+  auto resend_at = Clock::now() + 200ms;
   while (!(probe_answer = answer_to(probe->id())) && Clock::now() - launch < timeout) {
     if (Clock::now() >= resend_at) {
       (void)commands.write(*probe);
-      resend_at = Clock::now() + 1s;
+      resend_at = Clock::now() + 200ms;
     }
     std::this_thread::sleep_for(20ms);
   }
