@@ -24,6 +24,7 @@ namespace {
 
 constexpr double kLeadTimeS = 0.3;        // feed-forward horizon of a follower
 constexpr double kSameGoalM = 0.3;        // two centre goals closer than this are the same motion
+constexpr double kHopM = 0.1;             // the leader advances this far between checks of its followers
 using namespace std::chrono_literals;
 
 formation::Pose pose_of(const EntityState& entity) { return {{entity.x(), entity.y()}, entity.theta()}; }
@@ -137,16 +138,61 @@ DriverResult Driver::lead_formation(const Target& target, const std::string& obj
     const double remaining = (own_goal - Eigen::Vector2d{me->x(), me->y()}).norm();
     return std::make_pair(1.0 - remaining / distance, label + ": " + fmt(remaining) + " m to go");
   });
-  WorldCommand command;
-  command.op(WORLD_MOVE_TO);
-  command.x(own_goal.x());
-  command.y(own_goal.y());
-  command.stop_distance(0.0);
-  command.speed_mps(speed);
-  DriverResult out = outcome_of(world(command, timeout_for(distance / speed)), label);
-  if (out.code() != DRIVER_OK) {
-    publish_formation("aborted", goal_id, centre_goal.x(), centre_goal.y());
-    return out;
+  // In short hops, each only once every follower is close to its slot: a follower
+  // that falls behind (a starved process, an obstacle) makes the leader wait for it
+  // instead of breaking the formation and dropping the load.
+  const double tolerance = team_property(*team_, "slot_tolerance_m", 0.05);
+  const double wait_beyond = std::max(2.0 * tolerance, 0.4 * team_property(*team_, "break_distance_m", 0.3));
+  DriverResult out = result(DRIVER_OK, "", pose_values());
+  double waiting_since = -1.0;
+  while (true) {
+    auto now = state();
+    const EntityState* me = now ? find_entity(*now, robot_) : nullptr;
+    if (me == nullptr) return result(DRIVER_FAILED, robot_ + " is not in the world state");
+    const Eigen::Vector2d here{me->x(), me->y()};
+    const Eigen::Vector2d to_go = own_goal - here;
+    if (to_go.norm() <= 1e-3) break;
+    double worst = 0.0;
+    std::string laggard;
+    for (const auto& [member, slot] : geometry_->slots()) {
+      const EntityState* other = member == robot_ ? nullptr : find_entity(*now, member);
+      if (other == nullptr) continue;
+      const double error = geometry_->slot_error(member, pose_of(*other), pose_of(*me));
+      if (error > worst) {
+        worst = error;
+        laggard = member;
+      }
+    }
+    if (worst > wait_beyond) {
+      if (waiting_since < 0.0) waiting_since = now->sim_time();
+      if (now->sim_time() - waiting_since > join_timeout) {
+        publish_formation("aborted", goal_id, centre_goal.x(), centre_goal.y());
+        return result(DRIVER_FAILED, laggard + " fell behind its slot in " + team_->name + " (" + fmt(worst) + " m)",
+                      pose_values());
+      }
+      if (cancel_requested()) {
+        publish_formation("aborted", goal_id, centre_goal.x(), centre_goal.y());
+        return cancelled_result();
+      }
+      if (!port_.wait_newer(now->sim_time(), 2000ms)) {
+        publish_formation("aborted", goal_id, centre_goal.x(), centre_goal.y());
+        return result(DRIVER_TIMEOUT, "the world simulation stopped advancing while " + label, pose_values());
+      }
+      continue;
+    }
+    waiting_since = -1.0;
+    const Eigen::Vector2d hop = to_go.norm() <= kHopM ? own_goal : here + to_go.normalized() * kHopM;
+    WorldCommand command;
+    command.op(WORLD_MOVE_TO);
+    command.x(hop.x());
+    command.y(hop.y());
+    command.stop_distance(0.0);
+    command.speed_mps(speed);
+    out = outcome_of(world(command, timeout_for(kHopM / speed)), label);
+    if (out.code() != DRIVER_OK) {
+      publish_formation("aborted", goal_id, centre_goal.x(), centre_goal.y());
+      return out;
+    }
   }
   // 3. The load must have come along: a broken formation drops it.
   if (auto now = state()) {

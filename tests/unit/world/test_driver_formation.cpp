@@ -22,7 +22,9 @@ using namespace std::chrono_literals;
 class LocalPort : public driver_sim::WorldPort {
  public:
   world::LocalWorld* world = nullptr;
+  std::chrono::milliseconds delay{0};  // a starved process: every command goes out this much later
   Expected<WorldReply> call(const WorldCommand& command, std::chrono::milliseconds timeout) override {
+    std::this_thread::sleep_for(delay);
     return world->call(command, timeout);
   }
 };
@@ -54,16 +56,22 @@ Arg name(const std::string& arg, const std::string& value) {
 
 class DriverFormation : public ::testing::TestWithParam<int> {
  protected:
-  void start(const std::string& variant = "") {
+  void start(const std::string& variant = "", std::chrono::milliseconds burger2_delay = 0ms) {
     auto loaded = scenario::load(std::string(COMUROS_SOURCE_DIR) + "/scenarios/formation_transport" +
                                  (variant.empty() ? "" : "#" + variant));
     ASSERT_TRUE(loaded) << loaded.error().message;
     scenario_ = *loaded;
-    world_ = std::make_unique<world::LocalWorld>(scenario_, 5.0, [this](const WorldState& s) { port_.update(s); });
+    world_ = std::make_unique<world::LocalWorld>(scenario_, 5.0, [this](const WorldState& s) {
+      port_.update(s);
+      slow_port_.update(s);
+    });
     port_.world = world_.get();
+    slow_port_.world = world_.get();
+    slow_port_.delay = burger2_delay;
     ASSERT_TRUE(port_.wait_newer(-1.0, 5s));
     for (const char* robot : {"waffle3", "burger1", "burger2", "x_arm"}) {
-      drivers_[robot] = std::make_unique<driver_sim::Driver>(scenario_, robot, port_, nullptr);
+      const bool slow = std::string(robot) == "burger2";
+      drivers_[robot] = std::make_unique<driver_sim::Driver>(scenario_, robot, slow ? slow_port_ : port_, nullptr);
     }
     for (const char* member : {"waffle3", "burger1", "burger2"}) {
       channels_[member] = std::make_unique<SharedFormation>();
@@ -113,6 +121,7 @@ class DriverFormation : public ::testing::TestWithParam<int> {
 
   scenario::Scenario scenario_;
   LocalPort port_;
+  LocalPort slow_port_;
   std::unique_ptr<world::LocalWorld> world_;
   std::map<std::string, std::unique_ptr<SharedFormation>> channels_;
   std::map<std::string, std::unique_ptr<driver_sim::Driver>> drivers_;
@@ -127,6 +136,17 @@ TEST_F(DriverFormation, TheTeamBringsTheBoxToTheArmWaitingForALateMember) {
   EXPECT_EQ(box.support, "team1");  // the formation held together
   EXPECT_NEAR(box.x, 2.25, 0.05);
   EXPECT_NEAR(box.y, 1.2, 0.05);  // half a metre short of the arm
+  EXPECT_TRUE(world_->with_world([](world::World& w) { return w.take_notes(); }).empty());
+}
+
+TEST_F(DriverFormation, TheLeaderWaitsForASlowFollowerInsteadOfDroppingTheLoad) {
+  // burger2's commands reach the world 250 ms late (1.25 s simulated): alone it would
+  // fall 0.5 m behind a leader driving on; the formation would break and drop the box.
+  start("", 250ms);
+  const auto results = team_run("formation_go_to", {name("target", "x_arm")});
+  for (const auto& [member, r] : results) EXPECT_EQ(r.code(), DRIVER_OK) << member << ": " << r.message();
+  EXPECT_EQ(entity("box").support, "team1");
+  EXPECT_NEAR(entity("box").y, 1.2, 0.05);
   EXPECT_TRUE(world_->with_world([](world::World& w) { return w.take_notes(); }).empty());
 }
 
