@@ -101,7 +101,7 @@ TEST_F(ScenarioTest, ErrorsNameTheField) {
       {[](auto& j) { j["robots"].erase("burger"); }, "scenario.robots.burger: missing"},
       {[](auto& j) { j["robots"]["waffle"]["type"] = "hovercraft"; }, "scenario.robots.waffle.type"},
       {[](auto& j) { j["objects"]["bottle"].erase("position"); }, "scenario.objects.bottle.position"},
-      {[](auto& j) { j["objects"]["green_object"]["on"] = "robot"; }, "'robot' is neither floor, a place nor a robot"},
+      {[](auto& j) { j["objects"]["green_object"]["on"] = "robot"; }, "'robot' is neither floor, a place, a robot, a team nor a container object"},
       {[](auto& j) { j["intents"] = nlohmann::json::array({{{"means", "go home"}}}); }, "scenario.intents[0].phrases: missing"},
       {[](auto& j) { j["intents"] = nlohmann::json::array({{{"phrases", {"hi"}}, {"means", "x"}, {"cancels", "all"}}}); },
        "scenario.intents[0].cancels"},
