@@ -49,6 +49,7 @@ bool rides_on(const WorldState& world, const std::string& object, const std::str
 void Driver::attach_formation(FormationPort& port) { formation_ = &port; }
 void Driver::attach_camera(perception::Observer observer) { camera_.emplace(std::move(observer)); }
 void Driver::set_event_sink(EventSink sink) { events_ = std::move(sink); }
+void Driver::attach_vision(VisionPort& port) { vision_ = &port; }
 
 void Driver::publish_formation(const std::string& phase, const std::string& motion_id, double cx, double cy) {
   if (formation_ == nullptr || team_ == nullptr) return;
@@ -290,7 +291,8 @@ DriverResult Driver::follow_formation(const Target& target) {
   }
 }
 
-std::optional<Observation> Driver::observe_object(const std::string& object, const std::string& near_container) {
+std::optional<Observation> Driver::observe_object(const std::string& object, const std::string& near_container,
+                                                  cv::Mat* frame_out) {
   auto world_state = state();
   if (!world_state) return std::nullopt;
   // A fresh frame: the object has just come to rest.
@@ -298,6 +300,7 @@ std::optional<Observation> Driver::observe_object(const std::string& object, con
   if (camera_) {
     auto frame = camera_->observe(*world_state);
     if (!frame) return std::nullopt;
+    if (frame_out != nullptr) *frame_out = frame->image;
     for (const perception::Sighting& sighting : frame->sightings) {
       if (sighting.observation.object() == object) return sighting.observation;
     }
@@ -334,20 +337,41 @@ DriverResult Driver::push_into(const std::string& object, const std::string& int
   aim.y = box->y();
   DriverResult pushed = push(object, aim);
   if (pushed.code() != DRIVER_OK) return pushed;
-  const auto seen = observe_object(object, box_name);
-  const std::string how = camera_ ? "the camera" : "the arm's sensors";
-  if (seen && seen->support() == box_name) {
-    return result(DRIVER_OK, "pushed " + object + " into " + box_name + " on " + into + " (" + how + (camera_ ? " sees" : " see") +
-                                 " it inside)",
-                  {point_arg("position", seen->x(), seen->y())});
+  cv::Mat frame;
+  const auto seen = observe_object(object, box_name, &frame);
+  std::string how = camera_ ? "the camera" : "the arm's sensors";
+  bool inside = seen && seen->support() == box_name;
+  // The detector judges by colour blobs and planes; where it is asked to, a
+  // vision-language model looks at the same frame and has the last word.
+  if (vision_ != nullptr && camera_ && camera_->config().vlm_check && !frame.empty()) {
+    const scenario::ObjectSpec* spec = scenario_.object(object);
+    const std::string look = spec != nullptr && !spec->color.empty() ? "the " + spec->color + " object (" + object + ")" : object;
+    const std::string question = "This is the view of " + robot_ + "'s camera, looking down. Is " + look +
+                                 " inside the open box " + box_name + " (the grey rectangle) now?";
+    auto verdict = vision_->ask(question, frame);
+    if (!verdict) {
+      spdlog::warn("{}: VLM check unavailable ({}); the detector decides", robot_, verdict.error().message);
+      how += "; the VLM check was unavailable: " + verdict.error().message;
+    } else if (verdict->answer == VisionVerdict::Answer::kUnsure) {
+      how += "; the VLM (" + verdict->model + ") was unsure: " + verdict->reason;
+    } else {
+      inside = verdict->answer == VisionVerdict::Answer::kYes;
+      how = "the VLM (" + verdict->model + ") on the camera's frame: " + verdict->reason;
+    }
   }
-  const std::string where = seen ? perception::describe(*seen, box_name) : object + " is out of sight";
+  if (inside) {
+    return result(DRIVER_OK, "pushed " + object + " into " + box_name + " on " + into + " (" + how + ": inside)",
+                  seen ? std::vector<Arg>{point_arg("position", seen->x(), seen->y())} : std::vector<Arg>{});
+  }
+  const std::string where = seen && seen->support() != box_name ? perception::describe(*seen, box_name)
+                            : seen                             ? object + " is not inside it"
+                                                               : object + " is out of sight";
   RawEvent event;
   event.id(robot_ + "-" + object + "-not-in-" + box_name + "-" + std::to_string(static_cast<long long>(wall_now_s() * 1000)));
   event.source(robot_);
   event.text(object + " has not fallen into " + box_name + ": " + where);
   event.stamp(wall_now_s());
-  if (seen) event.observations().push_back(*seen);
+  if (seen && seen->support() != box_name) event.observations().push_back(*seen);  // where it is, if the camera knows
   if (events_) events_(event);
   return result(DRIVER_FAILED, object + " did not land in " + box_name + " (" + how + ": " + where + ")",
                 seen ? std::vector<Arg>{point_arg("position", seen->x(), seen->y())} : std::vector<Arg>{});

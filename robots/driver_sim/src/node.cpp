@@ -57,6 +57,23 @@ class DdsFormationPort : public FormationPort {
   dds::Reader<FormationState> reader_;
 };
 
+// The vision route of the LLM gateway (comuros/llm/request -> reply).
+class DdsVisionPort : public VisionPort {
+ public:
+  DdsVisionPort(dds::Participant& participant, const std::string& robot)
+      : requester_(participant, topics::kLlmRequest, topics::kLlmReply, "driver-vision/" + robot) {}
+  Expected<VisionVerdict> ask(const std::string& question, const cv::Mat& frame) override {
+    auto request = make_vision_request(question, frame);
+    if (!request) return request.error();
+    auto reply = requester_.call(*request, 90s);
+    if (!reply) return make_error(reply.error().code, "the LLM gateway did not answer: " + reply.error().message);
+    return read_vision_reply(*reply);
+  }
+
+ private:
+  dds::Requester<LlmRequest, LlmReply> requester_;
+};
+
 }  // namespace
 
 struct DriverNode::Impl {
@@ -83,6 +100,11 @@ struct DriverNode::Impl {
       driver->attach_formation(*formation_port);
     }
     if (camera) driver->attach_camera(perception::Observer(options.perception->scene, options.perception->config, robot));
+    if (camera && options.perception->config.vlm_check) {
+      vision_port = std::make_unique<DdsVisionPort>(participant, robot);
+      driver->attach_vision(*vision_port);
+      spdlog::info("{}: camera checks also ask the gateway's vision route", robot);
+    }
     driver->set_event_sink([this](const RawEvent& event) {
       spdlog::info("{}: event {}", robot, event.text());
       if (Status s = event_writer.write(event); !s) spdlog::warn("{}", s.error().message);
@@ -216,6 +238,7 @@ struct DriverNode::Impl {
   dds::Writer<DriverState> state_writer;
   dds::Writer<RawEvent> event_writer;
   std::unique_ptr<DdsFormationPort> formation_port;  // team members only; outlives the driver
+  std::unique_ptr<DdsVisionPort> vision_port;        // perception vlm_check only
   std::unique_ptr<Driver> driver;
   std::optional<FallWatcher> watcher;           // ground truth; reader thread only
   std::optional<CameraWatcher> camera_watcher;  // camera perception; reader thread only

@@ -181,7 +181,7 @@ Status read_threshold(const json& node, const std::string& where, ColorThreshold
 
 Status read_perception(const json& node, const std::string& where, PerceptionConfig& config) {
   if (Status s = only_keys(node, where, {"mode", "colors", "min_area_px", "max_area_px", "open_px", "object_size_m",
-                                         "noise"});
+                                         "noise", "vlm_check"});
       !s) {
     return s;
   }
@@ -192,6 +192,10 @@ Status read_perception(const json& node, const std::string& where, PerceptionCon
     config.mode = mode == "camera" ? Mode::kCamera : Mode::kTruth;
   } else {
     config.mode = Mode::kCamera;  // a perception block configures the camera path
+  }
+  if (node.contains("vlm_check")) {
+    if (!node["vlm_check"].is_boolean()) return invalid(where + ".vlm_check", "true or false");
+    config.vlm_check = node["vlm_check"].get<bool>();
   }
   auto min_area = number(node, where, "min_area_px", config.detector.min_area_px, 1.0, 1e7);
   if (!min_area) return min_area.error();

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <future>
+#include <optional>
 #include <thread>
 
 #include "comuros/driver_sim/driver.h"
@@ -38,6 +39,20 @@ class SharedFormation : public driver_sim::FormationPort {
   }
 };
 
+// A vision model with a scripted verdict (or none: the gateway has no model).
+class ScriptedVision : public driver_sim::VisionPort {
+ public:
+  std::optional<driver_sim::VisionVerdict> verdict;
+  std::vector<std::string> questions;
+  std::vector<cv::Size> frames;
+  Expected<driver_sim::VisionVerdict> ask(const std::string& question, const cv::Mat& frame) override {
+    questions.push_back(question);
+    frames.push_back(frame.size());
+    if (!verdict) return make_error(ErrorCode::kUnavailable, "no model configured for route vision");
+    return *verdict;
+  }
+};
+
 Arg point(const std::string& name, double x, double y) {
   Arg a;
   a.name(name);
@@ -56,7 +71,7 @@ Arg name(const std::string& arg, const std::string& value) {
 
 class DriverFormation : public ::testing::TestWithParam<int> {
  protected:
-  void start(const std::string& variant = "", std::chrono::milliseconds burger2_delay = 0ms) {
+  void start(const std::string& variant = "", std::chrono::milliseconds burger2_delay = 0ms, bool vlm = false) {
     auto loaded = scenario::load(std::string(COMUROS_SOURCE_DIR) + "/scenarios/formation_transport" +
                                  (variant.empty() ? "" : "#" + variant));
     ASSERT_TRUE(loaded) << loaded.error().message;
@@ -85,7 +100,9 @@ class DriverFormation : public ::testing::TestWithParam<int> {
     auto setup = perception::load_setup(scenario_, std::string(COMUROS_SOURCE_DIR) + "/scenarios/formation_transport/scenario.json",
                                         "x_arm");
     ASSERT_TRUE(setup) << setup.error().message;
+    setup->config.vlm_check = vlm;
     drivers_["x_arm"]->attach_camera(perception::Observer(setup->scene, setup->config, "x_arm"));
+    drivers_["x_arm"]->attach_vision(vision_);
   }
   void TearDown() override {
     drivers_.clear();
@@ -122,6 +139,7 @@ class DriverFormation : public ::testing::TestWithParam<int> {
   scenario::Scenario scenario_;
   LocalPort port_;
   LocalPort slow_port_;
+  ScriptedVision vision_;
   std::unique_ptr<world::LocalWorld> world_;
   std::map<std::string, std::unique_ptr<SharedFormation>> channels_;
   std::map<std::string, std::unique_ptr<driver_sim::Driver>> drivers_;
@@ -155,7 +173,7 @@ TEST_F(DriverFormation, TheArmPushesTheBallIntoTheBoxAndTheTeamDeliversIt) {
   for (const auto& [member, r] : team_run("formation_go_to", {name("target", "x_arm")})) ASSERT_EQ(r.code(), DRIVER_OK) << member;
   DriverResult pushed = submit("x_arm", "push_into", {name("object", "ball"), name("into", "team1")}).get();
   ASSERT_EQ(pushed.code(), DRIVER_OK) << pushed.message();
-  EXPECT_NE(pushed.message().find("the camera sees it inside"), std::string::npos) << pushed.message();
+  EXPECT_NE(pushed.message().find("(the camera: inside)"), std::string::npos) << pushed.message();
   EXPECT_TRUE(events_.empty());
   for (const auto& [member, r] : team_run("formation_carry_to", {name("object", "ball"), point("target", 4.0, 0.0)})) {
     EXPECT_EQ(r.code(), DRIVER_OK) << member << ": " << r.message();
@@ -181,6 +199,32 @@ TEST_F(DriverFormation, ADeflectedPushFailsAndReportsWhereTheBallLies) {
   const auto carried = team_run("formation_carry_to", {name("object", "ball"), point("target", 4.0, 0.0)});
   EXPECT_EQ(carried.at("waffle3").code(), DRIVER_FAILED);
   EXPECT_NE(carried.at("waffle3").message().find("not in team1's box"), std::string::npos);
+}
+
+TEST_F(DriverFormation, TheVisionModelHasTheLastWordOnTheCamerasFrame) {
+  start("", 0ms, true);
+  for (const auto& [member, r] : team_run("formation_go_to", {name("target", "x_arm")})) ASSERT_EQ(r.code(), DRIVER_OK) << member;
+  // The detector sees the ball inside; the model, looking at the same frame, says it is on the rim.
+  vision_.verdict = driver_sim::VisionVerdict{driver_sim::VisionVerdict::Answer::kNo, "the ball rests on the box's rim", "fake:vlm"};
+  DriverResult pushed = submit("x_arm", "push_into", {name("object", "ball"), name("into", "team1")}).get();
+  EXPECT_EQ(pushed.code(), DRIVER_FAILED) << pushed.message();
+  EXPECT_NE(pushed.message().find("the VLM (fake:vlm) on the camera's frame: the ball rests on the box's rim"), std::string::npos)
+      << pushed.message();
+  ASSERT_EQ(vision_.questions.size(), 1u);
+  EXPECT_NE(vision_.questions[0].find("Is the blue object (ball) inside the open box box"), std::string::npos) << vision_.questions[0];
+  EXPECT_EQ(vision_.frames[0], cv::Size(480, 360));
+  ASSERT_EQ(events_.size(), 1u);
+  EXPECT_TRUE(events_[0].observations().empty()) << "the detector's 'inside' is not reported as where it is";
+}
+
+TEST_F(DriverFormation, WithoutAVisionModelTheDetectorDecidesAndSaysSo) {
+  start("", 0ms, true);
+  for (const auto& [member, r] : team_run("formation_go_to", {name("target", "x_arm")})) ASSERT_EQ(r.code(), DRIVER_OK) << member;
+  DriverResult pushed = submit("x_arm", "push_into", {name("object", "ball"), name("into", "team1")}).get();
+  EXPECT_EQ(pushed.code(), DRIVER_OK) << pushed.message();
+  EXPECT_NE(pushed.message().find("the VLM check was unavailable: no model configured for route vision"), std::string::npos)
+      << pushed.message();
+  EXPECT_EQ(vision_.questions.size(), 1u);
 }
 
 }  // namespace

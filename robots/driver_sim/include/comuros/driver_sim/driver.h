@@ -17,6 +17,7 @@
 #include "comuros/dds/types.h"
 #include "comuros/driver_sim/formation_port.h"
 #include "comuros/driver_sim/port.h"
+#include "comuros/driver_sim/vision_check.h"
 #include "comuros/formation/formation.h"
 #include "comuros/perception/observer.h"
 #include "comuros/scenario/scenario.h"
@@ -92,6 +93,8 @@ class Driver {
   void attach_formation(FormationPort& port);
   void attach_camera(perception::Observer observer);
   void set_event_sink(EventSink sink);
+  // A vision-language model the camera checks may also ask (perception vlm_check).
+  void attach_vision(VisionPort& port);
 
  private:
   struct Job {
@@ -135,7 +138,9 @@ class Driver {
   DriverResult follow_formation(const Target& target);
   DriverResult push_into(const std::string& object, const std::string& into);
   // Where `object` is as the camera sees it now (ground truth without a camera): support and position.
-  std::optional<Observation> observe_object(const std::string& object, const std::string& near_container);
+  // `frame`: the camera's image it was judged from (empty without a camera).
+  std::optional<Observation> observe_object(const std::string& object, const std::string& near_container,
+                                            cv::Mat* frame = nullptr);
   void publish_formation(const std::string& phase, const std::string& motion_id, double cx, double cy);
 
   // Where a target is now: its point, or the named entity's position (error text if unknown).
@@ -165,6 +170,7 @@ class Driver {
   std::optional<formation::Geometry> geometry_;
   FormationPort* formation_ = nullptr;
   std::optional<perception::Observer> camera_;
+  VisionPort* vision_ = nullptr;
   EventSink events_;
   WorldPort& port_;
   FeedbackSink feedback_;

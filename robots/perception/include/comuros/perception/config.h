@@ -52,6 +52,9 @@ struct PerceptionConfig {
   DetectorConfig detector;
   NoiseConfig noise;
   double object_size_m = 0.12;  // objects are cubes of this edge (renderer and detector agree)
+  // Checks the detector cannot judge alone (did the ball land in the box?) also ask a
+  // vision-language model through the gateway's vision route, with the frame.
+  bool vlm_check = false;
 };
 
 // `entry` is the robot's object under "robots" in scenario.json (null when not
