@@ -14,9 +14,9 @@ target_compile_definitions(test_gateway PRIVATE COMUROS_SOURCE_DIR="${CMAKE_SOUR
 comuros_target_defaults(test_gateway)
 gtest_discover_tests(test_gateway DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)
 
-add_executable(test_gateway_process test_gateway_process.cpp test_llm_cli.cpp gateway_harness.cpp)
+add_executable(test_gateway_process test_gateway_process.cpp test_llm_cli.cpp test_vision_route.cpp gateway_harness.cpp)
 target_link_libraries(test_gateway_process PRIVATE comuros_gateway comuros_fake_llm comuros_testing comuros_process
-                                                   GTest::gtest_main)
+                                                   comuros_driver_sim GTest::gtest_main)
 target_compile_definitions(test_gateway_process PRIVATE COMUROS_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
                                                          COMUROS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(test_gateway_process comuros-llm-gateway comuros)
