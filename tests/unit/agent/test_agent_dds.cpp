@@ -67,6 +67,7 @@ TEST(AgentOverDds, RunsAnAssignmentAndHonoursAStop) {
   std::mutex driver_mutex;
   std::map<std::string, dds::Replier<DriverGoal, DriverResult>::Reply> long_goals;
   std::vector<DriverCancel> cancels;
+  std::vector<std::pair<dds::Replier<DriverGoal, DriverResult>::Reply, DriverResult>> held_goals;
   dds::Replier<DriverGoal, DriverResult> driver(
       world, topics::kDriverGoal, topics::kDriverResult, [&](const DriverGoal& goal, auto reply) {
         DriverResult result;
@@ -77,10 +78,16 @@ TEST(AgentOverDds, RunsAnAssignmentAndHonoursAStop) {
           long_goals.emplace(goal.goal_id(), reply);
           return;
         }
-        result.code(goal.robot() == "waffle" && goal.args().size() == 1 && goal.args()[0].name() == "target" &&
-                            goal.args()[0].kind() == ARG_STRING
-                        ? DRIVER_OK
-                        : DRIVER_REJECTED);
+        const bool valid = goal.robot() == "waffle" && goal.args().size() == 1 && goal.args()[0].name() == "target" &&
+                           goal.args()[0].kind() == ARG_STRING;
+        if (valid) {
+          // Held until the test has seen IN_PROGRESS: task status keeps the latest
+          // sample per task, so an instant success could replace IN_PROGRESS in flight.
+          std::lock_guard<std::mutex> lock(driver_mutex);
+          held_goals.emplace_back(reply, result);
+          return;
+        }
+        result.code(DRIVER_REJECTED);
         reply(result);
       });
   dds::Reader<DriverCancel> cancel_reader(world, topics::kDriverCancel, [&](const DriverCancel& cancel) {
@@ -129,8 +136,21 @@ TEST(AgentOverDds, RunsAnAssignmentAndHonoursAStop) {
   first.task_id("step-1");
   first.text("go to the bottle");
   ASSERT_TRUE(assignments.write(first));
+  ASSERT_TRUE(eventually([&] { return statuses.saw("step-1", TASK_IN_PROGRESS); }, 30s));
+  EXPECT_FALSE(statuses.saw("step-1", TASK_COMPLETED));  // the driver has not answered yet
+  ASSERT_TRUE(eventually([&] {
+    std::lock_guard<std::mutex> lock(driver_mutex);
+    return !held_goals.empty();
+  }, 30s));
+  {
+    std::lock_guard<std::mutex> lock(driver_mutex);
+    for (auto& [reply, result] : held_goals) {
+      result.code(DRIVER_OK);
+      reply(result);
+    }
+    held_goals.clear();
+  }
   ASSERT_TRUE(eventually([&] { return statuses.saw("step-1", TASK_COMPLETED); }, 30s));
-  EXPECT_TRUE(statuses.saw("step-1", TASK_IN_PROGRESS));
   EXPECT_EQ(statuses.detail("step-1", TASK_COMPLETED), "done: go_to(bottle)");
   {
     std::lock_guard<std::mutex> lock(route_mutex);
