@@ -1,4 +1,5 @@
 // comuros-world-sim --scenario SPEC: the simulated world of one scenario.
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 
@@ -13,11 +14,14 @@
 
 namespace {
 
-constexpr const char* kUsage = "usage: comuros-world-sim --scenario SPEC   (scenario folder, scenario.json or name)";
+constexpr const char* kUsage =
+    "usage: comuros-world-sim --scenario SPEC [--idle-state-s S]\n"
+    "  --scenario      scenario folder, scenario.json or name\n"
+    "  --idle-state-s  wall seconds between world states while nothing happens (default 1; 0.01 to 60)";
 
 int body(int argc, char** argv) {
   using namespace comuros;
-  auto args = service::Args::parse(argc, argv, {"scenario"});
+  auto args = service::Args::parse(argc, argv, {"scenario", "idle-state-s"});
   if (!args) throw ConfigError(args.error().message + "\n" + kUsage);
   if (!args->has("scenario")) throw ConfigError(std::string("--scenario is required\n") + kUsage);
   auto loaded = scenario::load(args->get("scenario"));
@@ -25,8 +29,18 @@ int body(int argc, char** argv) {
   // COMUROS_TIME_SCALE wins over the scenario's time_scale, so every process agrees.
   const double scale = std::getenv("COMUROS_TIME_SCALE") != nullptr ? SimClock::from_env().scale()
                                                                      : loaded->time_scale;
+  double idle_state_s = 1.0;
+  try {
+    idle_state_s = std::stod(args->get("idle-state-s", "1"));
+  } catch (const std::exception&) {
+    throw ConfigError("--idle-state-s '" + args->get("idle-state-s") + "' is not a number\n" + kUsage);
+  }
+  if (!(idle_state_s >= 0.01 && idle_state_s <= 60.0)) {
+    throw ConfigError("--idle-state-s " + args->get("idle-state-s") + ": must be between 0.01 and 60 s\n" + kUsage);
+  }
   service::Service svc("world-sim", "world-sim");
-  world::WorldNode node(svc.participant(), *loaded, scale);
+  world::WorldNode node(svc.participant(), *loaded, scale,
+                        std::chrono::milliseconds(static_cast<int64_t>(idle_state_s * 1000.0)));
   spdlog::info("world {} running: {} robots, {} objects, time scale {}", loaded->name, loaded->robots.size(),
                loaded->objects.size(), scale);
   svc.announce("ready", loaded->name);

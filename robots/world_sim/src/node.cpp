@@ -58,6 +58,7 @@ struct WorldNode::Impl {
         replier(participant, topics::kWorldCommand, topics::kWorldReply,
                 [&node](const WorldCommand& request, WorldReplier::Reply reply) {
                   std::unique_lock<std::mutex> lock(node.mutex_);
+                  node.commanded_ = true;
                   node.world_.command(to_command(request), [reply](const OpResult& result) {
                     WorldReply out;
                     out.ok(result.ok);
@@ -72,8 +73,9 @@ struct WorldNode::Impl {
   WorldReplier replier;
 };
 
-WorldNode::WorldNode(dds::Participant& participant, const scenario::Scenario& scenario, double time_scale)
-    : time_scale_(time_scale), world_(scenario) {
+WorldNode::WorldNode(dds::Participant& participant, const scenario::Scenario& scenario, double time_scale,
+                     std::chrono::milliseconds idle_state_period)
+    : time_scale_(time_scale), idle_state_period_(idle_state_period), world_(scenario) {
   if (!(time_scale_ > 0.0)) time_scale_ = 1.0;
   impl_ = std::make_unique<Impl>(participant, *this);
   thread_ = std::thread([this] { loop(); });
@@ -108,17 +110,32 @@ void WorldNode::loop() {
   const auto period = std::chrono::duration_cast<clock::duration>(
       std::chrono::duration<double>(step_wall_s * steps_per_tick));
   auto next = clock::now();
+  std::vector<EntityState> last_written;
+  auto last_write = clock::time_point{};
   while (!stopping_) {
-    WorldState state;
     {
       std::unique_lock<std::mutex> lock(mutex_);
       for (int i = 0; i < steps_per_tick; ++i) world_.step(kStepSeconds);
-      state.world(world_.name());
-      state.sim_time(world_.sim_time());
-      state.time_scale(time_scale_);
-      for (const Entity& entity : world_.entities()) state.entities().push_back(to_state(entity));
-      // Publish the state first, so a driver answered below already sees it.
-      if (Status written = impl_->state_writer.write(state); !written) spdlog::warn("{}", written.error().message);
+      std::vector<EntityState> entities;
+      for (const Entity& entity : world_.entities()) entities.push_back(to_state(entity));
+      const auto now = clock::now();
+      const bool due = commanded_ || world_.any_activity() || entities != last_written ||
+                       now - last_write >= idle_state_period_;
+      if (due) {
+        WorldState state;
+        state.world(world_.name());
+        state.sim_time(world_.sim_time());
+        state.time_scale(time_scale_);
+        state.entities(entities);
+        // Publish the state first, so a driver answered below already sees it.
+        if (Status written = impl_->state_writer.write(state); !written) {
+          spdlog::warn("{}", written.error().message);
+        } else {
+          last_written = std::move(entities);
+          last_write = now;
+          commanded_ = false;
+        }
+      }
       deliver_finished(lock);
     }
     next += period;

@@ -674,6 +674,13 @@ std::vector<std::string> World::take_notes() {
 // ---------------------------------------------------------------------------
 // Queries
 
+bool World::any_activity() const {
+  for (const Robot& robot : robots_) {
+    if (robot.activity != Activity::kNone) return true;
+  }
+  return false;
+}
+
 std::vector<Entity> World::entities() const {
   std::vector<Entity> out;
   out.reserve(robots_.size() + objects_.size() + places_.size());

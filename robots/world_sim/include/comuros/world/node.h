@@ -1,9 +1,11 @@
 // The world simulation on DDS: steps a World at a fixed simulated rate,
-// publishes comuros/world/state every step and serves comuros/world/command.
+// publishes comuros/world/state every step while something happens (and every
+// `idle_state_period` while nothing does), and serves comuros/world/command.
 // comuros-world-sim is this node plus a Service; tests run it in-process.
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -19,8 +21,12 @@ inline constexpr double kStepSeconds = 0.05;  // simulated
 
 class WorldNode {
  public:
-  // time_scale > 0: simulated seconds per wall second.
-  WorldNode(dds::Participant& participant, const scenario::Scenario& scenario, double time_scale);
+  // time_scale > 0: simulated seconds per wall second. While no robot acts,
+  // no command arrived and nothing changed, the state (every driver reads all
+  // of it) is written only every `idle_state_period` of wall time: an idle
+  // team then costs its drivers nothing. The state still carries the sim time.
+  WorldNode(dds::Participant& participant, const scenario::Scenario& scenario, double time_scale,
+            std::chrono::milliseconds idle_state_period = std::chrono::milliseconds(1000));
   ~WorldNode();  // stops the loop, ends running operations with "world simulation stopping"
   WorldNode(const WorldNode&) = delete;
   WorldNode& operator=(const WorldNode&) = delete;
@@ -39,7 +45,9 @@ class WorldNode {
   void deliver_finished(std::unique_lock<std::mutex>& lock);
 
   double time_scale_;
+  std::chrono::milliseconds idle_state_period_;
   std::mutex mutex_;
+  bool commanded_ = false;  // a command arrived since the last state written (under mutex_)
   World world_;
   std::unique_ptr<Impl> impl_;
   std::atomic<bool> stopping_{false};

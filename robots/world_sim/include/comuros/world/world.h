@@ -113,6 +113,8 @@ class World {
   std::vector<std::pair<Completion, OpResult>> take_finished();
   // Ends every running operation with `reason` (e.g. at shutdown).
   void abort_all(const std::string& reason);
+  // True while some robot is moving, changing posture, picking, placing or pushing.
+  bool any_activity() const;
 
   std::vector<Entity> entities() const;
   std::optional<Entity> entity(const std::string& name) const;
