@@ -9,12 +9,14 @@
 //  - dispatch to all: one command giving every robot a step -> every robot
 //    reported IN_PROGRESS (and the first driver goal of each robot).
 #include <algorithm>
+#include <cstdlib>
 #include <condition_variable>
 #include <cstdio>
 #include <map>
 #include <mutex>
 #include <thread>
 
+#include "bench_discovery_server.h"
 #include "bench_processes.h"
 #include "bench_registry.h"
 #include "comuros/bench/machine.h"
@@ -37,7 +39,8 @@ using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 
-constexpr const char* kUsage = "--robots N [--idle-s S] [--timeout S] [--logs DIR] [--json FILE|-]";
+constexpr const char* kUsage =
+    "--robots N [--idle-s S] [--timeout S] [--lease-ms MS] [--discovery-server] [--logs DIR] [--json FILE|-]";
 
 int usage_error(const std::string& message) {
   std::fprintf(stderr, "comuros bench scale: %s\nusage: comuros bench scale %s\n", message.c_str(), kUsage);
@@ -98,12 +101,15 @@ class FirstArrivals {
 };
 
 int bench_scale(int argc, char** argv) {
-  auto args = service::Args::parse(argc, argv, {"robots", "idle-s", "timeout", "logs", "json"}, 3);
+  auto args = service::Args::parse(argc, argv,
+                                   {"robots", "idle-s", "timeout", "lease-ms", "discovery-server!", "logs", "json"}, 3);
   if (!args) return usage_error(args.error().message);
   int robots = 0;
   double idle_s = 10.0, timeout_s = 180.0;
+  int lease_ms = 0;  // 0: the participants' default (COMUROS_LEASE_MS or 2 s)
   try {
     robots = std::stoi(args->get("robots", "0"));
+    lease_ms = std::stoi(args->get("lease-ms", "0"));
     idle_s = std::stod(args->get("idle-s", "10"));
     timeout_s = std::stod(args->get("timeout", "180"));
   } catch (const std::exception&) {
@@ -111,6 +117,8 @@ int bench_scale(int argc, char** argv) {
   }
   if (robots < 1 || robots > 500) return usage_error("--robots N: a team of 1 to 500 robots is required");
   if (idle_s < 1.0) return usage_error("--idle-s: at least 1 s");
+  if (lease_ms != 0 && (lease_ms < 300 || lease_ms > 600000)) return usage_error("--lease-ms: 300 to 600000");
+  const bool discovery_server = args->has("discovery-server");
   const auto timeout = std::chrono::milliseconds(static_cast<int64_t>(timeout_s * 1000));
   const bench::MachineInfo machine = bench::machine_info();
 
@@ -120,7 +128,16 @@ int bench_scale(int argc, char** argv) {
   auto scenario = scenario::load((*dir / "scenario.json").string());
   if (!scenario) return fail(scenario.error().message, group);
 
-  const dds::ParticipantOptions options = bench_participant_options("scale");
+  // Discovery settings go to the children and to this process alike.
+  if (lease_ms != 0) setenv("COMUROS_LEASE_MS", std::to_string(lease_ms).c_str(), 1);
+  std::map<std::string, std::string> discovery_env;
+  if (discovery_server) {
+    auto server = start_discovery_server(group, std::chrono::milliseconds(lease_ms != 0 ? lease_ms : 2000));
+    if (!server) return fail(server.error().message, group);
+    discovery_env = server->env();
+    for (const auto& [name, value] : discovery_env) setenv(name.c_str(), value.c_str(), 1);
+  }
+  dds::ParticipantOptions options = bench_participant_options("scale");
   dds::Participant participant(options);
   MissionObserver observer(participant, {});
   FirstArrivals arrivals(participant);
@@ -147,7 +164,10 @@ int bench_scale(int argc, char** argv) {
   // (at most its --robot-wait, 10 s), so its answer to a probe sent at once
   // marks when it saw all N.
   const auto launch = Clock::now();
-  SystemOptions system{(*dir / "scenario.json").string(), "builtin", bench_child_env(options)};
+  auto child_env = bench_child_env(options);
+  child_env.insert(discovery_env.begin(), discovery_env.end());
+  if (lease_ms != 0) child_env["COMUROS_LEASE_MS"] = std::to_string(lease_ms);
+  SystemOptions system{(*dir / "scenario.json").string(), "builtin", child_env};
   if (Status started = start_system(group, *scenario, system); !started) return fail(started.error().message, group);
   const double spawn_ms = ms_between(launch, Clock::now());
   if (!commands.wait_for_readers(1, timeout)) return fail("the task manager's command reader never matched", group);
@@ -227,6 +247,8 @@ int bench_scale(int argc, char** argv) {
                  {"machine", bench::to_json(machine)},
                  {"robots", robots},
                  {"processes", group.children().size()},
+                 {"discovery_server", discovery_server},
+                 {"lease_ms", lease_ms != 0 ? lease_ms : static_cast<int>(options.lease.count())},
                  {"spawn_ms", spawn_ms},
                  {"discovery",
                   {{"task_manager_sees_all_ms", tm_sees_all_ms},
@@ -256,7 +278,10 @@ int bench_scale(int argc, char** argv) {
   table.add({"RSS per driver p50/max", bench::fixed(drivers.p50, 1) + " / " + bench::fixed(drivers.max, 1) + " MB", "-"});
   table.add({"idle CPU, whole system", bench::fixed(idle_cpu_percent, 1) + " % of one core", "< 5 %"});
   for (const auto& [kind, percent] : idle_cpu_by_kind) table.add({"  idle CPU " + kind, bench::fixed(percent, 1) + " %", "-"});
-  const std::string out = "scale, " + std::to_string(robots) + " robots, builtin model; " + bench::describe(machine) + "\n" + table.render();
+  const std::string discovery = std::string(discovery_server ? "discovery server" : "multicast discovery") + ", lease " +
+                                std::to_string(options.lease.count()) + " ms";
+  const std::string out = "scale, " + std::to_string(robots) + " robots, builtin model, " + discovery + "; " +
+                          bench::describe(machine) + "\n" + table.render();
   return emit_result("scale", result, out, args->get("json"));
 }
 

@@ -1,0 +1,111 @@
+#include "bench_discovery_server.h"
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+namespace comuros::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The GUID prefix fast-discovery-server uses for server id 0 (-i 0).
+constexpr const char* kServerPrefix = "44.53.00.5f.45.50.52.4f.53.49.4d.41";
+
+Expected<fs::path> find_on_path(const std::string& program) {
+  const char* path = std::getenv("PATH");
+  std::stringstream dirs(path != nullptr ? path : "/usr/bin:/bin");
+  for (std::string dir; std::getline(dirs, dir, ':');) {
+    const fs::path candidate = fs::path(dir) / program;
+    if (!dir.empty() && access(candidate.c_str(), X_OK) == 0) return candidate;
+  }
+  return make_error(ErrorCode::kNotFound, program + " is not on PATH: install package fastdds-tools (deploy/setup.sh does)");
+}
+
+// A UDP port nobody uses right now on 127.0.0.1 (the kernel's choice).
+Expected<int> free_udp_port() {
+  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
+  if (fd < 0) return make_error(ErrorCode::kUnavailable, "cannot open a UDP socket to find a free port");
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t length = sizeof address;
+  const bool ok = bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof address) == 0 &&
+                  getsockname(fd, reinterpret_cast<sockaddr*>(&address), &length) == 0;
+  close(fd);
+  if (!ok) return make_error(ErrorCode::kUnavailable, "cannot bind a UDP socket on 127.0.0.1 to find a free port");
+  return static_cast<int>(ntohs(address.sin_port));
+}
+
+std::string duration_xml(std::chrono::milliseconds value) {
+  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(value).count();
+  return "<sec>" + std::to_string(ns / 1000000000) + "</sec><nanosec>" + std::to_string(ns % 1000000000) + "</nanosec>";
+}
+
+// The same client profile as deploy/dds/discovery-server.xml, for this server.
+std::string client_profile(int port, std::chrono::milliseconds lease) {
+  return R"(<?xml version="1.0" encoding="UTF-8"?>
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <transport_descriptor><transport_id>comuros_udp_ds</transport_id><type>UDPv4</type></transport_descriptor>
+    </transport_descriptors>
+    <participant profile_name="comuros_discovery_client" is_default_profile="true">
+      <rtps>
+        <builtin>
+          <discovery_config>
+            <discoveryProtocol>CLIENT</discoveryProtocol>
+            <discoveryServersList>
+              <RemoteServer prefix=")" + std::string(kServerPrefix) + R"(">
+                <metatrafficUnicastLocatorList>
+                  <locator><udpv4><address>127.0.0.1</address><port>)" + std::to_string(port) + R"(</port></udpv4></locator>
+                </metatrafficUnicastLocatorList>
+              </RemoteServer>
+            </discoveryServersList>
+            <clientAnnouncementPeriod><sec>0</sec><nanosec>250000000</nanosec></clientAnnouncementPeriod>
+            <leaseDuration>)" + duration_xml(lease) + R"(</leaseDuration>
+            <leaseAnnouncement>)" + duration_xml(lease / 4) + R"(</leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+        <userTransports><transport_id>comuros_udp_ds</transport_id></userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+  </profiles>
+</dds>
+)";
+}
+
+}  // namespace
+
+std::map<std::string, std::string> DiscoveryServer::env() const {
+  return {{"FASTRTPS_DEFAULT_PROFILES_FILE", profile.string()}};
+}
+
+Expected<DiscoveryServer> start_discovery_server(process::ProcessGroup& group, std::chrono::milliseconds lease) {
+  auto program = find_on_path("fast-discovery-server");
+  if (!program) return program.error();
+  auto port = free_udp_port();
+  if (!port) return port.error();
+  DiscoveryServer server;
+  server.port = *port;
+  server.profile = group.log_dir() / "discovery-client.xml";
+  std::error_code ignored;
+  fs::create_directories(group.log_dir(), ignored);
+  {
+    std::ofstream out(server.profile);
+    out << client_profile(server.port, lease);
+    if (!out) return make_error(ErrorCode::kUnavailable, server.profile.string() + ": cannot write the discovery client profile");
+  }
+  process::ChildSpec spec{"discovery-server", *program,
+                          {"-i", "0", "-l", "127.0.0.1", "-p", std::to_string(server.port)}, {}};
+  if (auto started = group.start(spec); !started) return started.error();
+  return server;
+}
+
+}  // namespace comuros::cli
