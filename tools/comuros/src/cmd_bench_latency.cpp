@@ -42,7 +42,9 @@ using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 
-constexpr const char* kUsage = "[--runs N] [--event-runs N] [--pings N] [--time-scale X] [--logs DIR] [--json FILE|-]";
+constexpr const char* kUsage =
+    "[--runs N] [--event-runs N] [--pings N] [--time-scale X] [--journal-sync every-record|none] [--logs DIR] "
+    "[--json FILE|-]";
 constexpr int kCommandHops = 7;
 constexpr int kEventHops = 7;
 
@@ -156,7 +158,7 @@ json ratio_json(const bench::Summary& pipeline, int hops, const bench::Summary& 
 }
 
 int bench_latency(int argc, char** argv) {
-  auto args = service::Args::parse(argc, argv, {"runs", "event-runs", "pings", "time-scale", "logs", "json"}, 3);
+  auto args = service::Args::parse(argc, argv, {"runs", "event-runs", "pings", "time-scale", "journal-sync", "logs", "json"}, 3);
   if (!args) return usage_error(args.error().message);
   auto runs = integer(*args, "runs", 200, 1, 100000);
   if (!runs) return usage_error(runs.error().message);
@@ -170,6 +172,11 @@ int bench_latency(int argc, char** argv) {
     time_scale = std::stod(args->get("time-scale", "10"));
   } catch (const std::exception&) {
     return usage_error("--time-scale: a number (simulated time speed-up), got '" + args->get("time-scale") + "'");
+  }
+  // The task manager's journal durability: every-record (its default) fdatasyncs each record.
+  const std::string journal_sync = args->get("journal-sync", "every-record");
+  if (journal_sync != "every-record" && journal_sync != "none") {
+    return usage_error("--journal-sync: every-record or none, got '" + journal_sync + "'");
   }
   const bench::MachineInfo machine = bench::machine_info();
   auto scenario = scenario::load("hardware_experiment");
@@ -190,7 +197,7 @@ int bench_latency(int argc, char** argv) {
   std::vector<double> hops;
   for (const double trip : *trips) hops.push_back(trip / 2.0);
 
-  SystemOptions system{"hardware_experiment", "builtin", env};
+  SystemOptions system{"hardware_experiment", "builtin", env, {"--journal-sync", journal_sync}};
   if (Status started = start_system(group, *scenario, system); !started) return fail(started.error().message, group);
   if (Status ready = wait_until_ready(group, observer, *scenario, 60s, [] { return true; }); !ready) {
     return fail(ready.error().message, group);
@@ -238,7 +245,8 @@ int bench_latency(int argc, char** argv) {
     dds::Writer<UserCommand> run_commands(run_participant, topics::kUserCommand);
     process::ProcessGroup run_group(group.log_dir() / ("event-" + std::to_string(i)));
     const std::string where = "event run " + std::to_string(i) + ": ";
-    if (Status started = start_system(run_group, *scenario, {"hardware_experiment", "builtin", run_env}); !started) {
+    const SystemOptions run_system{"hardware_experiment", "builtin", run_env, {"--journal-sync", journal_sync}};
+    if (Status started = start_system(run_group, *scenario, run_system); !started) {
       event_error = where + started.error().message;
       break;
     }
@@ -285,6 +293,7 @@ int bench_latency(int argc, char** argv) {
                  {"machine", bench::to_json(machine)},
                  {"model", "builtin"},
                  {"time_scale", time_scale},
+                 {"journal_sync", journal_sync},
                  {"dds_round_trip_ms", bench::to_json(rtt)},
                  {"dds_hop_ms", bench::to_json(hop)},
                  {"command_to_first_goal_ms", bench::to_json(command)},
@@ -307,7 +316,7 @@ int bench_latency(int argc, char** argv) {
   row("command -> first driver goal", command, &command_ratio);
   row("event -> first driver command", event_first, &event_ratio);
   row("event -> first driver goal", event_goal, nullptr);
-  std::string text = "pipeline latency, builtin model; " + bench::describe(machine) + "\n" + table.render() +
+  std::string text = "pipeline latency, builtin model, journal sync " + journal_sync + "; " + bench::describe(machine) + "\n" + table.render() +
                      "target: ratio at most 3 at p50: command " + verdict(command_ratio) + ", event " + verdict(event_ratio) + "\n";
   if (!event_error.empty()) text += "event path stopped early: " + event_error + "\n";
   const int code = emit_result("latency", result, text, args->get("json"));

@@ -167,7 +167,7 @@ int bench_scale(int argc, char** argv) {
   auto child_env = bench_child_env(options);
   child_env.insert(discovery_env.begin(), discovery_env.end());
   if (lease_ms != 0) child_env["COMUROS_LEASE_MS"] = std::to_string(lease_ms);
-  SystemOptions system{(*dir / "scenario.json").string(), "builtin", child_env};
+  SystemOptions system{(*dir / "scenario.json").string(), "builtin", child_env, {}};
   if (Status started = start_system(group, *scenario, system); !started) return fail(started.error().message, group);
   const double spawn_ms = ms_between(launch, Clock::now());
   if (!commands.wait_for_readers(1, timeout)) return fail("the task manager's command reader never matched", group);

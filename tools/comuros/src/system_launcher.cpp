@@ -29,9 +29,10 @@ Status start_system(process::ProcessGroup& group, const scenario::Scenario& scen
   specs.push_back({"llm-gateway", bin / "comuros-llm-gateway", gateway_args, options.env});
   specs.push_back({"event-classifier", bin / "comuros-event-classifier", {"--scenario", scenario_file}, options.env});
   // The journal lives with this run's logs: a fresh system starts a fresh mission.
-  specs.push_back({"task-manager", bin / "comuros-task-manager",
-                   {"--scenario", scenario_file, "--journal", (group.log_dir() / "task-manager.journal").string()},
-                   options.env});
+  std::vector<std::string> task_manager_args{"--scenario", scenario_file, "--journal",
+                                             (group.log_dir() / "task-manager.journal").string()};
+  task_manager_args.insert(task_manager_args.end(), options.task_manager_args.begin(), options.task_manager_args.end());
+  specs.push_back({"task-manager", bin / "comuros-task-manager", task_manager_args, options.env});
   for (const scenario::RobotSpec& robot : scenario.robots) {
     specs.push_back({"driver-sim/" + robot.name, bin / "comuros-driver-sim",
                      {"--scenario", scenario_file, "--robot", robot.name}, options.env});

@@ -19,6 +19,7 @@ struct SystemOptions {
   std::string scenario_spec;
   std::string llm_spec;                       // "" = routes from deploy/llm.json
   std::map<std::string, std::string> env;     // COMUROS_DOMAIN, COMUROS_PARTITION, ...
+  std::vector<std::string> task_manager_args;  // appended to the task manager's command line
 };
 
 // Service names each child announces on comuros/services, for readiness.
