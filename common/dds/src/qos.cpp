@@ -39,6 +39,14 @@ void apply_common(const QosOptions& options, Qos& qos) {
   }
 }
 
+// Payloads sized to what is really sent, reused: the default preallocates
+// every history slot at the type's maximum size, and for the project's
+// unbounded strings and sequences that maximum is large (memory per process).
+template <typename Qos>
+void apply_memory_policy(Qos& qos) {
+  qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
+}
+
 }  // namespace
 
 void apply(const QosOptions& options, fdds::DataWriterQos& qos) {
@@ -47,11 +55,13 @@ void apply(const QosOptions& options, fdds::DataWriterQos& qos) {
   qos.reliable_writer_qos().times.heartbeatPeriod = Duration_t(0, 100000000);
   qos.reliable_writer_qos().times.nackResponseDelay = Duration_t(0, 5000000);
   qos.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
+  apply_memory_policy(qos);
 }
 
 void apply(const QosOptions& options, fdds::DataReaderQos& qos) {
   apply_common(options, qos);
   qos.reliable_reader_qos().times.heartbeatResponseDelay = Duration_t(0, 5000000);
+  apply_memory_policy(qos);
 }
 
 }  // namespace comuros::dds
