@@ -8,26 +8,9 @@
 #include "comuros/dds/request_reply.h"
 #include "comuros/dds/topics.h"
 #include "comuros/dds/writer.h"
+#include "comuros/world/local_world.h"
 
 namespace comuros::world {
-
-namespace {
-
-EntityState to_state(const Entity& entity) {
-  EntityState out;
-  out.name(entity.name);
-  out.kind(entity.kind);
-  out.x(entity.x);
-  out.y(entity.y);
-  out.z(entity.z);
-  out.theta(entity.theta);
-  out.support(entity.support);
-  out.posture(entity.posture);
-  out.moving(entity.moving);
-  return out;
-}
-
-}  // namespace
 
 Command to_command(const WorldCommand& request) {
   Command command;
@@ -63,7 +46,7 @@ struct WorldNode::Impl {
                     WorldReply out;
                     out.ok(result.ok);
                     out.error(result.error);
-                    for (const Entity& entity : result.seen) out.seen().push_back(to_state(entity));
+                    for (const Entity& entity : result.seen) out.seen().push_back(to_entity_state(entity));
                     reply(out);
                   });
                   node.deliver_finished(lock);
@@ -117,7 +100,7 @@ void WorldNode::loop() {
       std::unique_lock<std::mutex> lock(mutex_);
       for (int i = 0; i < steps_per_tick; ++i) world_.step(kStepSeconds);
       std::vector<EntityState> entities;
-      for (const Entity& entity : world_.entities()) entities.push_back(to_state(entity));
+      for (const Entity& entity : world_.entities()) entities.push_back(to_entity_state(entity));
       const auto now = clock::now();
       const bool due = commanded_ || world_.any_activity() || entities != last_written ||
                        now - last_write >= idle_state_period_;

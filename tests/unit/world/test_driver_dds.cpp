@@ -17,6 +17,7 @@
 #include "comuros/ids.h"
 #include "comuros/testing/isolation.h"
 #include "comuros/world/node.h"
+#include "driver_fixture.h"
 #include "fixture_scenario.h"
 
 namespace comuros {
@@ -27,21 +28,8 @@ using GoalRequester = dds::Requester<DriverGoal, DriverResult>;
 
 constexpr double kScale = 10.0;
 
-Arg point(const std::string& name, double x, double y) {
-  Arg a;
-  a.name(name);
-  a.kind(ARG_POINT);
-  a.x(x);
-  a.y(y);
-  return a;
-}
-Arg name_arg(const std::string& name, const std::string& value) {
-  Arg a;
-  a.name(name);
-  a.kind(ARG_STRING);
-  a.text(value);
-  return a;
-}
+using testing::point;
+using testing::text;
 
 DriverGoal goal(const std::string& robot, const std::string& primitive, std::vector<Arg> args,
                 const std::string& id = "") {
@@ -217,11 +205,11 @@ TEST_F(DriverSim, CancelDuringALongWalkEndsQuicklyAndStopsTheRobot) {
 }
 
 TEST_F(DriverSim, PlaceOnAStandingQuadrupedFailsWithTheReason) {
-  ASSERT_EQ(run(goal("waffle", "go_to", {name_arg("target", "bottle")})).code(), DRIVER_OK);
-  DriverResult picked = run(goal("waffle", "pick", {name_arg("object", "bottle")}));
+  ASSERT_EQ(run(goal("waffle", "go_to", {text("target", "bottle")})).code(), DRIVER_OK);
+  DriverResult picked = run(goal("waffle", "pick", {text("object", "bottle")}));
   ASSERT_EQ(picked.code(), DRIVER_OK) << picked.message();
-  ASSERT_EQ(run(goal("waffle", "go_to", {name_arg("target", "robot_dog")})).code(), DRIVER_OK);
-  DriverResult placed = run(goal("waffle", "place_on", {name_arg("object", "bottle"), name_arg("target", "robot_dog")}));
+  ASSERT_EQ(run(goal("waffle", "go_to", {text("target", "robot_dog")})).code(), DRIVER_OK);
+  DriverResult placed = run(goal("waffle", "place_on", {text("object", "bottle"), text("target", "robot_dog")}));
   EXPECT_EQ(placed.code(), DRIVER_FAILED);
   EXPECT_EQ(placed.message(),
             "robot_dog's carrier is 0.45 m high while standing; waffle's arm reaches 0.30 m: it must sit");
@@ -230,7 +218,7 @@ TEST_F(DriverSim, PlaceOnAStandingQuadrupedFailsWithTheReason) {
 
 TEST_F(DriverSim, WatcherRaisesExactlyOneEventForADrop) {
   DriverResult carried =
-      run(goal("robot_dog", "carry_to", {name_arg("object", "green_object"), point("target", 4.0, 0.0)}));
+      run(goal("robot_dog", "carry_to", {text("object", "green_object"), point("target", 4.0, 0.0)}));
   // The object fell on the way: the carry must not claim success.
   EXPECT_EQ(carried.code(), DRIVER_FAILED);
   EXPECT_NE(carried.message().find("green_object is no longer on my carrier"), std::string::npos)
@@ -254,7 +242,7 @@ TEST_F(DriverSim, WatcherRaisesExactlyOneEventForADrop) {
 
   // carry_to refuses at the start now.
   DriverResult again =
-      run(goal("robot_dog", "carry_to", {name_arg("object", "green_object"), point("target", 4.0, 0.0)}));
+      run(goal("robot_dog", "carry_to", {text("object", "green_object"), point("target", 4.0, 0.0)}));
   EXPECT_EQ(again.code(), DRIVER_FAILED);
   EXPECT_NE(again.message().find("not on my carrier"), std::string::npos) << again.message();
 }
@@ -275,7 +263,7 @@ class DriverSimCamera : public DriverSim {
 
 TEST_F(DriverSimCamera, BurgersCameraSeesTheDropOnce) {
   DriverResult carried =
-      run(goal("robot_dog", "carry_to", {name_arg("object", "green_object"), point("target", 4.0, 0.0)}));
+      run(goal("robot_dog", "carry_to", {text("object", "green_object"), point("target", 4.0, 0.0)}));
   EXPECT_EQ(carried.code(), DRIVER_FAILED);
   ASSERT_TRUE(testing::eventually(
       [&] {
@@ -329,7 +317,7 @@ TEST_F(DriverSim, FeedbackWhileRunningAndStoppingTheDriverCancelsItsGoal) {
 
 // The canonical experiment, driven by hand: drop, stop, sit, pick, load, stand, resume.
 TEST_F(DriverSim, RecoveryAfterTheDropThenTheCarryResumes) {
-  DriverGoal carry = goal("robot_dog", "carry_to", {name_arg("object", "green_object"), point("target", 4.0, 0.0)});
+  DriverGoal carry = goal("robot_dog", "carry_to", {text("object", "green_object"), point("target", 4.0, 0.0)});
   auto pending = std::async(std::launch::async, [&] { return goals_->call(carry, 60s); });
   ASSERT_TRUE(testing::eventually(
       [&] {
@@ -350,12 +338,12 @@ TEST_F(DriverSim, RecoveryAfterTheDropThenTheCarryResumes) {
     GTEST_SKIP() << "the carry ended before the cancel arrived";
   }
   ASSERT_EQ(run(goal("robot_dog", "sit", {})).code(), DRIVER_OK);
-  ASSERT_EQ(run(goal("waffle", "go_to", {name_arg("target", "green object")})).code(), DRIVER_OK);
-  DriverResult picked = run(goal("waffle", "pick", {name_arg("object", "green_object")}));
+  ASSERT_EQ(run(goal("waffle", "go_to", {text("target", "green object")})).code(), DRIVER_OK);
+  DriverResult picked = run(goal("waffle", "pick", {text("object", "green_object")}));
   ASSERT_EQ(picked.code(), DRIVER_OK) << picked.message();
-  ASSERT_EQ(run(goal("waffle", "go_to", {name_arg("target", "robot_dog")})).code(), DRIVER_OK);
+  ASSERT_EQ(run(goal("waffle", "go_to", {text("target", "robot_dog")})).code(), DRIVER_OK);
   DriverResult placed =
-      run(goal("waffle", "place_on", {name_arg("object", "green_object"), name_arg("target", "robot_dog")}));
+      run(goal("waffle", "place_on", {text("object", "green_object"), text("target", "robot_dog")}));
   ASSERT_EQ(placed.code(), DRIVER_OK) << placed.message();
   ASSERT_EQ(run(goal("robot_dog", "stand", {})).code(), DRIVER_OK);
   DriverGoal resume;
@@ -373,12 +361,12 @@ TEST_F(DriverSim, RecoveryAfterTheDropThenTheCarryResumes) {
 }
 
 TEST_F(DriverSim, FindReportsThePositionOrNotSeen) {
-  DriverResult found = run(goal("burger", "find", {name_arg("object", "green_object")}));
+  DriverResult found = run(goal("burger", "find", {text("object", "green_object")}));
   ASSERT_EQ(found.code(), DRIVER_OK) << found.message();
   ASSERT_FALSE(found.values().empty());
   EXPECT_EQ(found.values()[0].kind(), ARG_POINT);
   EXPECT_NEAR(found.values()[0].x(), 0.0, 1e-6);
-  DriverResult missing = run(goal("burger", "find", {name_arg("object", "bottle")}));
+  DriverResult missing = run(goal("burger", "find", {text("object", "bottle")}));
   EXPECT_EQ(missing.code(), DRIVER_FAILED);
   EXPECT_NE(missing.message().find("not seen"), std::string::npos);
 }

@@ -14,21 +14,16 @@
 #include "comuros/perception/setup.h"
 #include "comuros/scenario/scenario.h"
 #include "comuros/world/local_world.h"
+#include "driver_fixture.h"
 
 namespace comuros {
 namespace {
 
 using namespace std::chrono_literals;
 
-class LocalPort : public driver_sim::WorldPort {
- public:
-  world::LocalWorld* world = nullptr;
-  std::chrono::milliseconds delay{0};  // a starved process: every command goes out this much later
-  Expected<WorldReply> call(const WorldCommand& command, std::chrono::milliseconds timeout) override {
-    std::this_thread::sleep_for(delay);
-    return world->call(command, timeout);
-  }
-};
+using testing::LocalPort;
+using testing::point;
+using testing::text;
 
 // One channel shared by every member: what one publishes, all see.
 class SharedFormation : public driver_sim::FormationPort {
@@ -53,21 +48,6 @@ class ScriptedVision : public driver_sim::VisionPort {
   }
 };
 
-Arg point(const std::string& name, double x, double y) {
-  Arg a;
-  a.name(name);
-  a.kind(ARG_POINT);
-  a.x(x);
-  a.y(y);
-  return a;
-}
-Arg name(const std::string& arg, const std::string& value) {
-  Arg a;
-  a.name(arg);
-  a.kind(ARG_STRING);
-  a.text(value);
-  return a;
-}
 
 class DriverFormation : public ::testing::TestWithParam<int> {
  protected:
@@ -148,7 +128,7 @@ class DriverFormation : public ::testing::TestWithParam<int> {
 
 TEST_F(DriverFormation, TheTeamBringsTheBoxToTheArmWaitingForALateMember) {
   start();
-  const auto results = team_run("formation_go_to", {name("target", "x_arm")}, 800ms);
+  const auto results = team_run("formation_go_to", {text("target", "x_arm")}, 800ms);
   for (const auto& [member, r] : results) EXPECT_EQ(r.code(), DRIVER_OK) << member << ": " << r.message();
   const world::Entity box = entity("box");
   EXPECT_EQ(box.support, "team1");  // the formation held together
@@ -161,7 +141,7 @@ TEST_F(DriverFormation, TheLeaderWaitsForASlowFollowerInsteadOfDroppingTheLoad) 
   // burger2's commands reach the world 250 ms late (1.25 s simulated): alone it would
   // fall 0.5 m behind a leader driving on; the formation would break and drop the box.
   start("", 250ms);
-  const auto results = team_run("formation_go_to", {name("target", "x_arm")});
+  const auto results = team_run("formation_go_to", {text("target", "x_arm")});
   for (const auto& [member, r] : results) EXPECT_EQ(r.code(), DRIVER_OK) << member << ": " << r.message();
   EXPECT_EQ(entity("box").support, "team1");
   EXPECT_NEAR(entity("box").y, 1.2, 0.05);
@@ -170,12 +150,12 @@ TEST_F(DriverFormation, TheLeaderWaitsForASlowFollowerInsteadOfDroppingTheLoad) 
 
 TEST_F(DriverFormation, TheArmPushesTheBallIntoTheBoxAndTheTeamDeliversIt) {
   start();
-  for (const auto& [member, r] : team_run("formation_go_to", {name("target", "x_arm")})) ASSERT_EQ(r.code(), DRIVER_OK) << member;
-  DriverResult pushed = submit("x_arm", "push_into", {name("object", "ball"), name("into", "team1")}).get();
+  for (const auto& [member, r] : team_run("formation_go_to", {text("target", "x_arm")})) ASSERT_EQ(r.code(), DRIVER_OK) << member;
+  DriverResult pushed = submit("x_arm", "push_into", {text("object", "ball"), text("into", "team1")}).get();
   ASSERT_EQ(pushed.code(), DRIVER_OK) << pushed.message();
   EXPECT_NE(pushed.message().find("(the camera: inside)"), std::string::npos) << pushed.message();
   EXPECT_TRUE(events_.empty());
-  for (const auto& [member, r] : team_run("formation_carry_to", {name("object", "ball"), point("target", 4.0, 0.0)})) {
+  for (const auto& [member, r] : team_run("formation_carry_to", {text("object", "ball"), point("target", 4.0, 0.0)})) {
     EXPECT_EQ(r.code(), DRIVER_OK) << member << ": " << r.message();
   }
   const world::Entity ball = entity("ball");
@@ -186,8 +166,8 @@ TEST_F(DriverFormation, TheArmPushesTheBallIntoTheBoxAndTheTeamDeliversIt) {
 
 TEST_F(DriverFormation, ADeflectedPushFailsAndReportsWhereTheBallLies) {
   start("ball-outside");
-  for (const auto& [member, r] : team_run("formation_go_to", {name("target", "x_arm")})) ASSERT_EQ(r.code(), DRIVER_OK) << member;
-  DriverResult pushed = submit("x_arm", "push_into", {name("object", "ball"), name("into", "team1")}).get();
+  for (const auto& [member, r] : team_run("formation_go_to", {text("target", "x_arm")})) ASSERT_EQ(r.code(), DRIVER_OK) << member;
+  DriverResult pushed = submit("x_arm", "push_into", {text("object", "ball"), text("into", "team1")}).get();
   EXPECT_EQ(pushed.code(), DRIVER_FAILED);
   EXPECT_NE(pushed.message().find("did not land in box"), std::string::npos) << pushed.message();
   ASSERT_EQ(events_.size(), 1u);
@@ -196,17 +176,17 @@ TEST_F(DriverFormation, ADeflectedPushFailsAndReportsWhereTheBallLies) {
   EXPECT_EQ(events_[0].observations()[0].support(), "floor");
   EXPECT_NEAR(events_[0].observations()[0].y(), 0.75, 0.1);
   // The team cannot carry what is not in its box.
-  const auto carried = team_run("formation_carry_to", {name("object", "ball"), point("target", 4.0, 0.0)});
+  const auto carried = team_run("formation_carry_to", {text("object", "ball"), point("target", 4.0, 0.0)});
   EXPECT_EQ(carried.at("waffle3").code(), DRIVER_FAILED);
   EXPECT_NE(carried.at("waffle3").message().find("not in team1's box"), std::string::npos);
 }
 
 TEST_F(DriverFormation, TheVisionModelHasTheLastWordOnTheCamerasFrame) {
   start("", 0ms, true);
-  for (const auto& [member, r] : team_run("formation_go_to", {name("target", "x_arm")})) ASSERT_EQ(r.code(), DRIVER_OK) << member;
+  for (const auto& [member, r] : team_run("formation_go_to", {text("target", "x_arm")})) ASSERT_EQ(r.code(), DRIVER_OK) << member;
   // The detector sees the ball inside; the model, looking at the same frame, says it is on the rim.
   vision_.verdict = driver_sim::VisionVerdict{driver_sim::VisionVerdict::Answer::kNo, "the ball rests on the box's rim", "fake:vlm"};
-  DriverResult pushed = submit("x_arm", "push_into", {name("object", "ball"), name("into", "team1")}).get();
+  DriverResult pushed = submit("x_arm", "push_into", {text("object", "ball"), text("into", "team1")}).get();
   EXPECT_EQ(pushed.code(), DRIVER_FAILED) << pushed.message();
   EXPECT_NE(pushed.message().find("the VLM (fake:vlm) on the camera's frame: the ball rests on the box's rim"), std::string::npos)
       << pushed.message();
@@ -219,8 +199,8 @@ TEST_F(DriverFormation, TheVisionModelHasTheLastWordOnTheCamerasFrame) {
 
 TEST_F(DriverFormation, WithoutAVisionModelTheDetectorDecidesAndSaysSo) {
   start("", 0ms, true);
-  for (const auto& [member, r] : team_run("formation_go_to", {name("target", "x_arm")})) ASSERT_EQ(r.code(), DRIVER_OK) << member;
-  DriverResult pushed = submit("x_arm", "push_into", {name("object", "ball"), name("into", "team1")}).get();
+  for (const auto& [member, r] : team_run("formation_go_to", {text("target", "x_arm")})) ASSERT_EQ(r.code(), DRIVER_OK) << member;
+  DriverResult pushed = submit("x_arm", "push_into", {text("object", "ball"), text("into", "team1")}).get();
   EXPECT_EQ(pushed.code(), DRIVER_OK) << pushed.message();
   EXPECT_NE(pushed.message().find("the VLM check was unavailable: no model configured for route vision"), std::string::npos)
       << pushed.message();

@@ -10,6 +10,7 @@
 #include "comuros/driver_sim/driver.h"
 #include "comuros/ids.h"
 #include "comuros/world/local_world.h"
+#include "driver_fixture.h"
 #include "fixture_kinds.h"
 
 namespace comuros {
@@ -17,78 +18,13 @@ namespace {
 
 using namespace std::chrono_literals;
 
-class LocalPort : public driver_sim::WorldPort {
- public:
-  world::LocalWorld* world = nullptr;
-  Expected<WorldReply> call(const WorldCommand& command, std::chrono::milliseconds timeout) override {
-    return world->call(command, timeout);
-  }
-};
+using testing::number;
+using testing::point;
+using testing::text;
 
-Arg point(const std::string& name, double x, double y) {
-  Arg a;
-  a.name(name);
-  a.kind(ARG_POINT);
-  a.x(x);
-  a.y(y);
-  return a;
-}
-Arg text(const std::string& name, const std::string& value) {
-  Arg a;
-  a.name(name);
-  a.kind(ARG_STRING);
-  a.text(value);
-  return a;
-}
-Arg number(const std::string& name, double value) {
-  Arg a;
-  a.name(name);
-  a.kind(ARG_NUMBER);
-  a.number(value);
-  return a;
-}
-
-class DriverKinds : public ::testing::Test {
+class DriverKinds : public testing::LocalDrivers {
  protected:
-  void SetUp() override {
-    world_ = std::make_unique<world::LocalWorld>(scenario_, 10.0, [this](const WorldState& s) { port_.update(s); });
-    port_.world = world_.get();
-    ASSERT_TRUE(port_.wait_newer(-1.0, 5s));
-  }
-  void TearDown() override {
-    drivers_.clear();
-    world_->stop();
-  }
-  driver_sim::Driver& driver(const std::string& robot) {
-    drivers_.push_back(std::make_unique<driver_sim::Driver>(scenario_, robot, port_, nullptr));
-    return *drivers_.back();
-  }
-  static std::future<DriverResult> submit(driver_sim::Driver& d, const std::string& primitive, std::vector<Arg> args,
-                                          bool resume = false) {
-    auto promise = std::make_shared<std::promise<DriverResult>>();
-    DriverGoal goal;
-    goal.robot(d.robot());
-    goal.goal_id(unique_id("goal"));
-    goal.primitive(primitive);
-    goal.args(std::move(args));
-    goal.resume(resume);
-    d.submit(goal, [promise](DriverResult r) { promise->set_value(std::move(r)); });
-    return promise->get_future();
-  }
-  static DriverResult run(driver_sim::Driver& d, const std::string& primitive, std::vector<Arg> args = {},
-                          bool resume = false) {
-    auto future = submit(d, primitive, std::move(args), resume);
-    EXPECT_EQ(future.wait_for(60s), std::future_status::ready) << primitive << " did not end";
-    return future.get();
-  }
-  world::Entity entity(const std::string& name) {
-    return *world_->with_world([&](world::World& w) { return w.entity(name); });
-  }
-
-  scenario::Scenario scenario_ = testing::kinds_scenario();
-  LocalPort port_;
-  std::unique_ptr<world::LocalWorld> world_;
-  std::vector<std::unique_ptr<driver_sim::Driver>> drivers_;
+  DriverKinds() : LocalDrivers(testing::kinds_scenario()) {}
 };
 
 TEST_F(DriverKinds, ADroneFlightTakesOffHoversDescribesAndLands) {
