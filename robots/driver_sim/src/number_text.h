@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <string>
 
-#include "comuros/dds/types.h"
+#include "comuros/driver_sim/args.h"
 
 namespace comuros::driver_sim {
 
@@ -15,29 +15,5 @@ inline std::string fmt(double v) {
 }
 
 inline std::string point_text(double x, double y) { return "(" + fmt(x) + ", " + fmt(y) + ")"; }
-
-// Result values of primitives.
-inline Arg point_arg(const std::string& name, double x, double y) {
-  Arg a;
-  a.name(name);
-  a.kind(ARG_POINT);
-  a.x(x);
-  a.y(y);
-  return a;
-}
-inline Arg number_arg(const std::string& name, double v) {
-  Arg a;
-  a.name(name);
-  a.kind(ARG_NUMBER);
-  a.number(v);
-  return a;
-}
-inline Arg string_arg(const std::string& name, const std::string& v) {
-  Arg a;
-  a.name(name);
-  a.kind(ARG_STRING);
-  a.text(v);
-  return a;
-}
 
 }  // namespace comuros::driver_sim
