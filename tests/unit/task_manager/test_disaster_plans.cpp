@@ -6,58 +6,30 @@
 
 #include <algorithm>
 
-#include "comuros/planning/builtin.h"
 #include "comuros/scenario/scenario.h"
 #include "comuros/task_manager/belief.h"
 #include "comuros/task_manager/brain.h"
 #include "comuros/task_manager/planning_input.h"
 #include "comuros/task_manager/planning_session.h"
+#include "builtin_rounds.h"
 
 namespace comuros::task_manager {
 namespace {
 
 using nlohmann::json;
 
-Expected<LlmReply> builtin(const LlmRequest& request) {
-  LlmReply reply;
-  auto plan = planning::builtin_plan(json::parse(request.context_json()));
-  reply.ok(plan.has_value());
-  if (plan) reply.content(plan->dump());
-  else reply.error(plan.error().message);
-  return reply;
-}
-
-struct Planned {
-  PlanningRound round;
-  std::vector<std::string> lines;  // "robot: task" in step order
-};
-
-std::string dump(const Planned& p) {
-  std::string out = p.round.plan.message + "\n";
-  for (const auto& l : p.lines) out += "  " + l + "\n";
-  for (const auto& e : p.round.problems) out += "  problem: " + e + "\n";
-  return out;
-}
+using testing::builtin;
+using testing::dump;
+using testing::Planned;
 
 class DisasterPlans : public ::testing::Test {
  protected:
   DisasterPlans() : scenario_(load()), belief_(scenario_, true) {}
 
-  static scenario::Scenario load() {
-    auto loaded = scenario::load(std::string(COMUROS_SOURCE_DIR) + "/scenarios/disaster_relief");
-    if (!loaded) throw std::runtime_error(loaded.error().message);
-    return *loaded;
-  }
+  static scenario::Scenario load() { return testing::load_scenario("disaster_relief"); }
 
   Planned round(const std::string& command, const json& events) {
-    const Planner planner(scenario_, BrainOptions{});
-    PlanningInput input = make_planning_input(scenario_, belief_, mission_, nullptr, command, events);
-    Planned out{planner.run(input, mission_view(mission_), builtin), {}};
-    for (const ProposedStep& s : out.round.plan.steps) {
-      out.lines.push_back((s.assignees.empty() ? std::string("?") : s.assignees.front()) + ": " +
-                          (s.kind == STEP_STOP ? std::string("STOP") : s.task));
-    }
-    return out;
+    return testing::plan_round(scenario_, belief_, mission_, command, events);
   }
 
   // The drone reports a survivor (what the driver's camera watcher sends).

@@ -5,55 +5,27 @@
 #include <algorithm>
 #include <tuple>
 
-#include "comuros/planning/builtin.h"
 #include "comuros/scenario/scenario.h"
 #include "comuros/task_manager/belief.h"
 #include "comuros/task_manager/brain.h"
 #include "comuros/task_manager/planning_input.h"
 #include "comuros/text.h"
+#include "builtin_rounds.h"
 
 namespace comuros::task_manager {
 namespace {
 
 using nlohmann::json;
 
-Expected<LlmReply> builtin(const LlmRequest& request) {
-  LlmReply reply;
-  auto plan = planning::builtin_plan(json::parse(request.context_json()));
-  reply.ok(plan.has_value());
-  if (plan) reply.content(plan->dump());
-  else reply.error(plan.error().message);
-  return reply;
-}
-
-struct Planned {
-  PlanningRound round;
-  std::vector<std::string> lines;  // "robot: task" in step order
-};
+using testing::builtin;
+using testing::dump;
+using testing::Planned;
 
 Planned plan_for(const scenario::Scenario& scenario, Belief& belief, Mission& mission, const std::string& command) {
-  const Planner planner(scenario, BrainOptions{});
-  PlanningInput input = make_planning_input(scenario, belief, mission, nullptr, command, json::array());
-  Planned out{planner.run(input, mission_view(mission), builtin), {}};
-  for (const ProposedStep& s : out.round.plan.steps) {
-    out.lines.push_back((s.assignees.empty() ? std::string("?") : s.assignees.front()) + ": " +
-                        (s.kind == STEP_STOP ? std::string("STOP") : s.task));
-  }
-  return out;
+  return testing::plan_round(scenario, belief, mission, command, json::array());
 }
 
-std::string dump(const Planned& p) {
-  std::string out = p.round.plan.message + "\n";
-  for (const auto& l : p.lines) out += "  " + l + "\n";
-  for (const auto& e : p.round.problems) out += "  problem: " + e + "\n";
-  return out;
-}
-
-scenario::Scenario load(const std::string& spec) {
-  auto loaded = scenario::load(std::string(COMUROS_SOURCE_DIR) + "/scenarios/" + spec);
-  if (!loaded) throw std::runtime_error(loaded.error().message);
-  return *loaded;
-}
+scenario::Scenario load(const std::string& spec) { return testing::load_scenario(spec); }
 
 TEST(ScenarioPlans, HospitalHungerIsASequentialDeliveryByThreeRobots) {
   const auto hospital = load("hospital");
