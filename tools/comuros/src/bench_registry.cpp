@@ -35,4 +35,16 @@ int emit_result(const std::string& name, const nlohmann::json& result, const std
   return 0;
 }
 
+Expected<int> integer_option(const service::Args& args, const std::string& name, int fallback, int min, int max) {
+  if (!args.has(name)) return fallback;
+  try {
+    size_t used = 0;
+    const int value = std::stoi(args.get(name), &used);
+    if (used == args.get(name).size() && value >= min && value <= max) return value;
+  } catch (const std::exception&) {
+  }
+  return make_error(ErrorCode::kInvalidArgument, "--" + name + ": a whole number from " + std::to_string(min) + " to " +
+                                                     std::to_string(max) + ", got '" + args.get(name) + "'");
+}
+
 }  // namespace comuros::cli

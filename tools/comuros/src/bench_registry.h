@@ -8,6 +8,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "comuros/expected.h"
+#include "comuros/service/args.h"
+
 namespace comuros::cli {
 
 struct Benchmark {
@@ -25,5 +28,9 @@ bool register_benchmark(const std::string& name, Benchmark benchmark);
 // stderr). Returns the exit code (1 if the file cannot be written).
 int emit_result(const std::string& name, const nlohmann::json& result, const std::string& table,
                 const std::string& json_target);
+
+// --NAME as a whole number in [min, max], `fallback` when absent; the error
+// names the option, the range and what was given.
+Expected<int> integer_option(const service::Args& args, const std::string& name, int fallback, int min, int max);
 
 }  // namespace comuros::cli

@@ -43,17 +43,6 @@ int fail(const std::string& message) {
   return 1;
 }
 
-Expected<int> integer(const service::Args& args, const std::string& name, int fallback, int min, int max) {
-  if (!args.has(name)) return fallback;
-  try {
-    size_t used = 0;
-    const int value = std::stoi(args.get(name), &used);
-    if (used == args.get(name).size() && value >= min && value <= max) return value;
-  } catch (const std::exception&) {
-  }
-  return make_error(ErrorCode::kInvalidArgument, "--" + name + ": a whole number from " + std::to_string(min) + " to " +
-                                                     std::to_string(max) + ", got '" + args.get(name) + "'");
-}
 
 double ms_since(Clock::time_point start) { return std::chrono::duration<double, std::milli>(Clock::now() - start).count(); }
 
@@ -80,11 +69,11 @@ json chat_body(const json& messages) {
 int bench_gateway(int argc, char** argv) {
   auto args = service::Args::parse(argc, argv, {"runs", "concurrency", "slow-ms", "config", "logs", "json"}, 3);
   if (!args) return usage_error(args.error().message);
-  auto runs = integer(*args, "runs", 200, 1, 100000);
+  auto runs = integer_option(*args, "runs", 200, 1, 100000);
   if (!runs) return usage_error(runs.error().message);
-  auto concurrency = integer(*args, "concurrency", 32, 1, 1024);
+  auto concurrency = integer_option(*args, "concurrency", 32, 1, 1024);
   if (!concurrency) return usage_error(concurrency.error().message);
-  auto slow_ms = integer(*args, "slow-ms", 500, 1, 60000);
+  auto slow_ms = integer_option(*args, "slow-ms", 500, 1, 60000);
   if (!slow_ms) return usage_error(slow_ms.error().message);
   const bench::MachineInfo machine = bench::machine_info();
 

@@ -58,17 +58,6 @@ int fail(const std::string& message, const process::ProcessGroup& group) {
   return 1;
 }
 
-Expected<int> integer(const service::Args& args, const std::string& name, int fallback, int min, int max) {
-  if (!args.has(name)) return fallback;
-  try {
-    size_t used = 0;
-    const int value = std::stoi(args.get(name), &used);
-    if (used == args.get(name).size() && value >= min && value <= max) return value;
-  } catch (const std::exception&) {
-  }
-  return make_error(ErrorCode::kInvalidArgument, "--" + name + ": a whole number from " + std::to_string(min) + " to " +
-                                                     std::to_string(max) + ", got '" + args.get(name) + "'");
-}
 
 // What arrived on the driver and task topics, with arrival times; waits are
 // woken by the readers (no polling).
@@ -160,12 +149,12 @@ json ratio_json(const bench::Summary& pipeline, int hops, const bench::Summary& 
 int bench_latency(int argc, char** argv) {
   auto args = service::Args::parse(argc, argv, {"runs", "event-runs", "pings", "time-scale", "journal-sync", "logs", "json"}, 3);
   if (!args) return usage_error(args.error().message);
-  auto runs = integer(*args, "runs", 200, 1, 100000);
+  auto runs = integer_option(*args, "runs", 200, 1, 100000);
   if (!runs) return usage_error(runs.error().message);
   // Each event run starts a whole system (a few seconds): fewer by default.
-  auto event_runs = integer(*args, "event-runs", 20, 0, 100000);
+  auto event_runs = integer_option(*args, "event-runs", 20, 0, 100000);
   if (!event_runs) return usage_error(event_runs.error().message);
-  auto pings = integer(*args, "pings", 1000, 10, 1000000);
+  auto pings = integer_option(*args, "pings", 1000, 10, 1000000);
   if (!pings) return usage_error(pings.error().message);
   double time_scale = 10.0;
   try {

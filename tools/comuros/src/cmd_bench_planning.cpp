@@ -30,18 +30,6 @@ int usage_error(const std::string& message) {
   return 2;
 }
 
-Expected<int> integer(const service::Args& args, const std::string& name, int fallback, int min, int max) {
-  if (!args.has(name)) return fallback;
-  try {
-    size_t used = 0;
-    const int value = std::stoi(args.get(name), &used);
-    if (used == args.get(name).size() && value >= min && value <= max) return value;
-  } catch (const std::exception&) {
-  }
-  return make_error(ErrorCode::kInvalidArgument, "--" + name + ": a whole number from " + std::to_string(min) + " to " +
-                                                     std::to_string(max) + ", got '" + args.get(name) + "'");
-}
-
 int bench_planning(int argc, char** argv) {
   auto args = service::Args::parse(argc, argv,
                                    {"dataset", "set", "llm", "repeats", "workers", "profile", "temperature", "config",
@@ -50,9 +38,9 @@ int bench_planning(int argc, char** argv) {
   if (!args) return usage_error(args.error().message);
   if (!args->has("dataset")) return usage_error("--dataset DIR is required (e.g. scenarios/benchmark)");
   if (!args->has("llm")) return usage_error("--llm SPEC is required (builtin, openai:MODEL@URL, ollama:MODEL@URL)");
-  auto repeats = integer(*args, "repeats", 1, 1, 1000);
+  auto repeats = integer_option(*args, "repeats", 1, 1, 1000);
   if (!repeats) return usage_error(repeats.error().message);
-  auto workers = integer(*args, "workers", 4, 1, 256);
+  auto workers = integer_option(*args, "workers", 4, 1, 256);
   if (!workers) return usage_error(workers.error().message);
   auto profile = task_manager::parse_profile(args->get("profile", "json"));
   if (!profile) return usage_error("--profile: " + profile.error().message);
