@@ -156,5 +156,15 @@ TEST_F(BenchSmoke, ScaleStartsATeamAndDispatchesToAll) {
   EXPECT_GT(result["dispatch_to_all"]["all_in_progress_ms"].get<double>(), 0.0);
 }
 
+TEST_F(BenchSmoke, ScaleRunsWithADiscoveryServer) {
+  const json result =
+      bench("scale", {"--robots", "2", "--idle-s", "2", "--timeout", "40", "--discovery-server", "--lease-ms", "4000"});
+  EXPECT_TRUE(result["discovery_server"].get<bool>());
+  EXPECT_EQ(result["lease_ms"], 4000);
+  EXPECT_EQ(result["processes"], 9);  // the server, 2 agents, 2 drivers and the four services
+  EXPECT_TRUE(result["idle"]["cpu_percent_by_kind"].contains("discovery-server")) << result.dump();
+  EXPECT_TRUE(result["dispatch_to_all"]["all_in_progress"].get<bool>()) << result.dump();
+}
+
 }  // namespace
 }  // namespace comuros
