@@ -52,6 +52,29 @@ struct Fields {
   }
 };
 
+// A list of objects under `key` (missing: empty). json::value() and a range-for
+// would take (or throw on) any other type; this names the field instead.
+Expected<json> object_list(const json& node, const char* key, const std::string& where) {
+  if (!node.contains(key) || node[key].is_null()) return json::array();
+  const json& list = node[key];
+  if (!list.is_array()) return invalid(where, "must be a list of objects");
+  for (const json& item : list) {
+    if (!item.is_object()) return invalid(where, "every entry must be an object");
+  }
+  return list;
+}
+
+// Objects keyed by name under `key` (missing: empty), each entry an object.
+Expected<json> object_map(const json& node, const char* key, const std::string& where) {
+  if (!node.contains(key) || node[key].is_null()) return json::object();
+  const json& map = node[key];
+  if (!map.is_object()) return invalid(where, "must be an object keyed by name");
+  for (const auto& [name, item] : map.items()) {
+    if (!item.is_object()) return invalid(where + "." + name, "must be an object");
+  }
+  return map;
+}
+
 #define COMUROS_TRY(var, expr)             \
   auto var##_result = (expr);              \
   if (!var##_result) return var##_result.error(); \
@@ -120,6 +143,7 @@ Status read_robots(const json& root, const fs::path& dir, Scenario& out) {
   for (RobotSpec& robot : *config) {
     const std::string where = "scenario.robots." + robot.name;
     if (!robots.contains(robot.name)) return invalid(where, "missing: every robot of the config needs a type");
+    if (!robots[robot.name].is_object()) return invalid(where, "must be an object (type, aliases, start, watch)");
     const Fields fields{robots[robot.name], where};
     COMUROS_TRY(type, fields.text("type", ""));
     if (type.empty()) return invalid(where + ".type", "missing (one of robots/types/*.json)");
@@ -133,6 +157,9 @@ Status read_robots(const json& root, const fs::path& dir, Scenario& out) {
         if (!start[i].is_number()) return invalid(where + ".start", "must be [x, y, theta]");
         robot.start[i] = start[i].get<double>();
       }
+    }
+    if (robots[robot.name].contains("watch") && !robots[robot.name]["watch"].is_boolean()) {
+      return invalid(where + ".watch", "true or false");
     }
     robot.watch = robots[robot.name].value("watch", false);
     auto definition = load_robot_type(type, search);
@@ -237,8 +264,8 @@ Status read_teams(const json& root, Scenario& out) {
 Status read_world(const json& root, Scenario& out) {
   if (Status teams = read_teams(root, out); !teams) return teams.error();
   // Bound to locals: iterating items() of a temporary would dangle.
-  const json objects = root.value("objects", json::object());
-  const json places = root.value("places", json::object());
+  COMUROS_TRY(objects, object_map(root, "objects", "scenario.objects"));
+  COMUROS_TRY(places, object_map(root, "places", "scenario.places"));
   for (const auto& [name, node] : objects.items()) {
     const Fields fields{node, "scenario.objects." + name};
     ObjectSpec object;
@@ -308,7 +335,8 @@ Status read_world(const json& root, Scenario& out) {
     out.places.push_back(std::move(place));
   }
   size_t index = 0;
-  for (const json& node : root.value("disruptions", json::array())) {
+  COMUROS_TRY(disruptions, object_list(root, "disruptions", "scenario.disruptions"));
+  for (const json& node : disruptions) {
     const Fields fields{node, "scenario.disruptions[" + std::to_string(index++) + "]"};
     DisruptionSpec disruption;
     COMUROS_TRY(id, fields.text("id", "disruption-" + std::to_string(index)));
@@ -342,12 +370,14 @@ Status read_world(const json& root, Scenario& out) {
 }
 
 Status read_demo_and_success(const json& root, Scenario& out) {
+  if (root.contains("demo") && !root["demo"].is_object()) return invalid("scenario.demo", "must be an object (timeout_s, steps)");
   const json demo = root.value("demo", json::object());
   const Fields demo_fields{demo, "scenario.demo"};
   COMUROS_TRY(timeout, demo_fields.number("timeout_s", 60.0));
   out.demo_timeout_s = timeout;
   size_t index = 0;
-  for (const json& node : demo.value("steps", json::array())) {
+  COMUROS_TRY(steps, object_list(demo, "steps", "scenario.demo.steps"));
+  for (const json& node : steps) {
     const Fields fields{node, "scenario.demo.steps[" + std::to_string(index++) + "]"};
     DemoStep step;
     COMUROS_TRY(say, fields.text("say", ""));
@@ -389,12 +419,13 @@ Status read_demo_and_success(const json& root, Scenario& out) {
     out.demo_steps.push_back(std::move(step));
   }
   index = 0;
-  for (const json& node : root.value("intents", json::array())) {
+  COMUROS_TRY(intents, object_list(root, "intents", "scenario.intents"));
+  for (const json& node : intents) {
     const Fields fields{node, "scenario.intents[" + std::to_string(index++) + "]"};
     IntentSpec intent;
     COMUROS_TRY(means, fields.text("means", ""));
     intent.means = means;
-    intent.cancels_latest = node.value("cancels", std::string()) == "latest";
+    intent.cancels_latest = node.contains("cancels") && node["cancels"] == "latest";
     if (node.contains("cancels") && !intent.cancels_latest) {
       return invalid(fields.where + ".cancels", "use \"latest\" (withdraw the newest unfinished goal) or omit");
     }
@@ -556,6 +587,7 @@ Expected<Scenario> load(const std::string& full_spec) {
     return make_error(root.error().code, "scenario '" + spec + "': " + root.error().message +
                                              " (give a folder, its scenario.json, or a name under scenarios/)");
   }
+  if (!root->is_object()) return invalid(file.string(), "must be a JSON object (name, robots, objects, places, demo, ...)");
   if (hash != std::string::npos) {
     const json variants = root->value("variants", json::object());
     if (variant.empty() || !variants.is_object() || !variants.contains(variant) || !variants[variant].is_object()) {
@@ -579,10 +611,14 @@ Expected<Scenario> load(const std::string& full_spec) {
   out.description = description;
   out.time_scale = scale;
   if (!(scale > 0.0)) return invalid(file.string() + ".time_scale", "must be > 0");
-  if (Status status = read_robots(*root, out.directory, out); !status) return status.error();
-  if (Status status = read_world(*root, out); !status) return status.error();
-  if (Status status = read_demo_and_success(*root, out); !status) return status.error();
-  if (Status status = read_rules(*root, out.directory, out); !status) return status.error();
+  // The sections' errors name the field ("scenario.robots.waffle.type: ..."); the file is added here.
+  const auto in_file = [&file](const Error& error) {
+    return make_error(error.code, file.string() + ": " + error.message);
+  };
+  if (Status status = read_robots(*root, out.directory, out); !status) return in_file(status.error());
+  if (Status status = read_world(*root, out); !status) return in_file(status.error());
+  if (Status status = read_demo_and_success(*root, out); !status) return in_file(status.error());
+  if (Status status = read_rules(*root, out.directory, out); !status) return in_file(status.error());
   return out;
 }
 

@@ -118,5 +118,77 @@ TEST_F(ScenarioTest, ErrorsNameTheField) {
   }
 }
 
+// Hostile input: every malformed file is refused with an error naming the file
+// and the field (never an exception or a crash), for the scenario file itself,
+// its robot config and the robot types it names.
+TEST_F(ScenarioTest, MalformedFilesAreRefusedNamingTheFileAndTheField) {
+  struct Case {
+    std::function<void(nlohmann::json&)> edit;
+    std::string field;
+  };
+  const std::vector<Case> cases = {
+      {[](auto& j) { j["robots"]["waffle"] = 5; }, "scenario.robots.waffle: must be an object"},
+      {[](auto& j) { j["robots"]["waffle"]["watch"] = "yes"; }, "scenario.robots.waffle.watch: true or false"},
+      {[](auto& j) { j["robots"]["waffle"]["start"] = {0, "x", 0}; }, "scenario.robots.waffle.start"},
+      {[](auto& j) { j["robots"]["waffle"]["aliases"] = "wally"; }, "scenario.robots.waffle.aliases"},
+      {[](auto& j) { j["objects"] = nlohmann::json::array({1, 2}); }, "scenario.objects: must be an object keyed by name"},
+      {[](auto& j) { j["objects"]["bottle"] = "here"; }, "scenario.objects.bottle: must be an object"},
+      {[](auto& j) { j["objects"]["bottle"]["mass_kg"] = "heavy"; }, "scenario.objects.bottle.mass_kg: must be a number"},
+      {[](auto& j) { j["places"] = "none"; }, "scenario.places: must be an object keyed by name"},
+      {[](auto& j) { j["disruptions"] = "drop it"; }, "scenario.disruptions: must be a list of objects"},
+      {[](auto& j) { j["disruptions"] = nlohmann::json::array({7}); }, "scenario.disruptions: every entry must be an object"},
+      {[](auto& j) { j["demo"] = "go"; }, "scenario.demo: must be an object"},
+      {[](auto& j) { j["demo"]["steps"] = {{"say", "x"}}; }, "scenario.demo.steps: must be a list of objects"},
+      {[](auto& j) { j["demo"]["steps"] = nlohmann::json::array({"say hi"}); }, "scenario.demo.steps: every entry must be an object"},
+      {[](auto& j) { j["intents"] = nlohmann::json::array({{{"phrases", {"hi"}}, {"means", "x"}, {"cancels", 3}}}); },
+       "scenario.intents[0].cancels"},
+      {[](auto& j) { j["success"] = nlohmann::json::array({"done"}); }, "scenario.success[0]"},
+      {[](auto& j) { j["task_specific_rules"] = "be nice"; }, "scenario.task_specific_rules: must be a list of strings"},
+      {[](auto& j) { j["robot_config"] = 12; }, "scenario.robot_config: must be the file name"},
+      {[](auto& j) { j["robot_config"] = "missing.json"; }, "missing.json: cannot open"},
+  };
+  for (const Case& c : cases) {
+    const fs::path dir = variant(c.edit);
+    auto loaded = load(dir.string());
+    ASSERT_FALSE(loaded) << c.field;
+    const std::string& message = loaded.error().message;
+    EXPECT_NE(message.find((dir / "scenario.json").string()), std::string::npos) << "names the file: " << message;
+    EXPECT_NE(message.find(c.field), std::string::npos) << message;
+  }
+}
+
+TEST_F(ScenarioTest, FilesThatAreNotAScenarioObjectAreRefusedNamingTheFile) {
+  const std::vector<std::string> texts = {"", "[1, 2, 3]", "\"a string\"", "{\"name\": ", "{\"name\": \"\xff\xfe\"}",
+                                          std::string(100000, '[')};
+  for (const std::string& text : texts) {
+    const fs::path dir = variant([](auto&) {});
+    std::ofstream(dir / "scenario.json", std::ios::trunc) << text;
+    auto loaded = load(dir.string());
+    ASSERT_FALSE(loaded) << text.substr(0, 40);
+    EXPECT_NE(loaded.error().message.find((dir / "scenario.json").string()), std::string::npos) << loaded.error().message;
+  }
+}
+
+TEST_F(ScenarioTest, AMalformedRobotConfigOrTypeNamesThatFile) {
+  const fs::path dir = variant([](auto&) {});
+  std::ofstream(dir / "robot_config.json", std::ios::trunc) << R"({"robot_names": ["waffle", 3]})";
+  auto loaded = load(dir.string());
+  ASSERT_FALSE(loaded);
+  EXPECT_NE(loaded.error().message.find((dir / "robot_config.json").string() + ": robot_names"), std::string::npos)
+      << loaded.error().message;
+
+  const fs::path typed = variant([](auto& j) {
+    j["type_dirs"] = {"types"};
+    j["robots"]["waffle"]["type"] = "broken_type";
+  });
+  fs::create_directories(typed / "types");
+  std::ofstream(typed / "types" / "broken_type.json") << R"({"primitives": "go_to"})";
+  loaded = load(typed.string());
+  ASSERT_FALSE(loaded);
+  EXPECT_NE(loaded.error().message.find("scenario.robots.waffle.type"), std::string::npos) << loaded.error().message;
+  EXPECT_NE(loaded.error().message.find((typed / "types" / "broken_type.json").string() + ": primitives"), std::string::npos)
+      << loaded.error().message;
+}
+
 }  // namespace
 }  // namespace comuros::scenario

@@ -24,5 +24,19 @@ TEST(JsonFile, ErrorsNameTheFileAndThePlace) {
   EXPECT_NE(bad.error().message.find("robots.json: not valid JSON at byte"), std::string::npos);
 }
 
+TEST(Text, Utf8ValidationRejectsEveryMalformedForm) {
+  EXPECT_TRUE(text::valid_utf8(""));
+  EXPECT_TRUE(text::valid_utf8("plain ascii\n\t"));
+  EXPECT_TRUE(text::valid_utf8("\xc3\xbc \xe2\x82\xac \xf0\x9f\xa4\x96"));  // u-umlaut, euro, robot
+  EXPECT_FALSE(text::valid_utf8("\xff"));                // never a lead byte
+  EXPECT_FALSE(text::valid_utf8("\x80"));                // a lone continuation byte
+  EXPECT_FALSE(text::valid_utf8("caf\xc3"));             // truncated
+  EXPECT_FALSE(text::valid_utf8("\xc0\xaf"));            // overlong '/'
+  EXPECT_FALSE(text::valid_utf8("\xed\xa0\x80"));        // surrogate U+D800
+  EXPECT_FALSE(text::valid_utf8("\xf4\x90\x80\x80"));    // above U+10FFFF
+  EXPECT_EQ(text::utf8_sequence_length("a\xe2\x82\xac", 1), 3u);
+  EXPECT_EQ(text::utf8_sequence_length("a", 5), 0u) << "past the end";
+}
+
 }  // namespace
 }  // namespace comuros

@@ -12,5 +12,9 @@ std::string trim(std::string_view text);
 std::string lower(std::string_view text);
 std::string join(const std::vector<std::string>& items, std::string_view separator);
 bool starts_with(std::string_view text, std::string_view prefix);
+// Length of the well-formed UTF-8 sequence starting at text[i], or 0 when it is
+// not one (bad lead or continuation byte, truncated, overlong, surrogate, > U+10FFFF).
+std::size_t utf8_sequence_length(std::string_view text, std::size_t i);
+bool valid_utf8(std::string_view text);
 
 }  // namespace comuros::text
