@@ -12,6 +12,9 @@ endif()
 option(COMUROS_WERROR "Treat warnings as errors" OFF)
 option(COMUROS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(COMUROS_BUILD_TESTS "Build the test suite" ON)
+# libFuzzer targets (tests/fuzz): needs clang (CC=clang CXX=clang++); builds only
+# the libraries the fuzz targets need, instrumented for coverage + ASan/UBSan.
+option(COMUROS_FUZZ "Build the libFuzzer targets only (clang)" OFF)
 
 # ccache, when installed, makes rebuilds in several build trees cheap.
 find_program(COMUROS_CCACHE ccache)
@@ -26,13 +29,21 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 # Warnings apply to project code only; generated DDS code gets its own flags.
 set(COMUROS_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
-    -Wcast-align -Woverloaded-virtual -Wnull-dereference -Wdouble-promotion -Wformat=2
-    # GCC 12 reports false maybe-uninitialized positives inside nlohmann::json iterators.
-    -Wno-maybe-uninitialized)
+    -Wcast-align -Woverloaded-virtual -Wnull-dereference -Wdouble-promotion -Wformat=2)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12 reports false maybe-uninitialized positives inside nlohmann::json iterators.
+  list(APPEND COMUROS_WARNINGS -Wno-maybe-uninitialized)
+endif()
 if(COMUROS_WERROR)
   list(APPEND COMUROS_WARNINGS -Werror)
 endif()
-if(COMUROS_SANITIZE)
+if(COMUROS_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "COMUROS_FUZZ needs clang: configure with CC=clang CXX=clang++ (see docs/reliability.md)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+elseif(COMUROS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
@@ -61,6 +72,14 @@ endfunction()
 
 add_subdirectory(idl)
 add_subdirectory(common)
+if(COMUROS_FUZZ)
+  # Only what the fuzz targets link: the task manager's plan reading and
+  # checking, the robot agent's program checks (and their dependencies).
+  add_subdirectory(services/task_manager)
+  add_subdirectory(robots/agent)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 add_subdirectory(services)
 add_subdirectory(robots)
 add_subdirectory(tools/evaluation)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Sets up (Debian packages), builds with warnings as errors, runs the whole
-# test suite, then the unit tests again under AddressSanitizer + UBSan.
+# test suite, then the unit tests again under AddressSanitizer + UBSan, then
+# the libFuzzer targets (regression inputs replayed, 30 s of fuzzing each).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash deploy/setup.sh
@@ -21,4 +22,9 @@ export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:new_delete_type_mismatch=0"
 export LSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/lsan.supp"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 (cd build-asan && ctest --output-on-failure -j"$jobs" --timeout 300 -LE integration)
+
+# Fuzzing: clang build in build-fuzz/ of the four fuzz targets only; each
+# replays tests/fuzz/<target>/regressions/ and fuzzes 30 s, all in parallel.
+unset ASAN_OPTIONS LSAN_OPTIONS UBSAN_OPTIONS
+tools/run-fuzz.sh --seconds 30
 echo "run-tests: all tests passed"

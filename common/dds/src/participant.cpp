@@ -27,7 +27,7 @@ using eprosima::fastrtps::Duration_t;
 
 namespace {
 
-Duration_t to_duration(std::chrono::milliseconds ms) { return Duration_t(static_cast<double>(ms.count()) / 1000.0); }
+Duration_t to_duration(std::chrono::milliseconds ms) { return Duration_t(static_cast<long double>(ms.count()) / 1000.0L); }
 
 // Fast DDS reads this variable itself; we read it too, to decide who owns the
 // participant's transports and discovery (see Participant::Participant).

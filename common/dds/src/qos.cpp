@@ -12,7 +12,7 @@ using eprosima::fastrtps::Duration_t;
 
 namespace {
 
-Duration_t to_duration(std::chrono::milliseconds ms) { return Duration_t(static_cast<double>(ms.count()) / 1000.0); }
+Duration_t to_duration(std::chrono::milliseconds ms) { return Duration_t(static_cast<long double>(ms.count()) / 1000.0L); }
 
 // Fast DDS 2.9: max_instances defaults to 10 (writes fail beyond it) and
 // unlimited (-1) makes writes fail too; finite, consistent limits it is.

@@ -80,10 +80,21 @@ Expected<json> object_map(const json& node, const char* key, const std::string& 
   if (!var##_result) return var##_result.error(); \
   auto var = std::move(var##_result.value())
 
+// File tests that never throw: a name too long or otherwise unusable is "not
+// there" (the throwing overloads would abort the service on a bad spec).
+bool directory_exists(const fs::path& path) {
+  std::error_code ignored;
+  return fs::is_directory(path, ignored);
+}
+bool file_exists(const fs::path& path) {
+  std::error_code ignored;
+  return fs::is_regular_file(path, ignored);
+}
+
 fs::path resolve_file(const std::string& spec) {
   fs::path path(spec);
-  if (fs::is_directory(path)) return path / "scenario.json";
-  if (fs::is_regular_file(path)) return path;
+  if (directory_exists(path)) return path / "scenario.json";
+  if (file_exists(path)) return path;
   if (spec.find('/') == std::string::npos) return home_dir() / "scenarios" / spec / "scenario.json";
   return path;
 }
@@ -98,7 +109,7 @@ Expected<std::vector<fs::path>> type_dirs(const json& root, const fs::path& dir)
   for (const json& item : root["type_dirs"]) {
     if (!item.is_string()) return invalid("scenario.type_dirs", "must be a list of folders (relative to the scenario)");
     const fs::path folder = dir / item.get<std::string>();
-    if (!fs::is_directory(folder)) return invalid("scenario.type_dirs", "'" + folder.string() + "' is not a folder");
+    if (!directory_exists(folder)) return invalid("scenario.type_dirs", "'" + folder.string() + "' is not a folder");
     out.push_back(folder);
   }
   return out;
@@ -562,7 +573,7 @@ Expected<json> load_robot_type(const std::string& type) { return load_robot_type
 Expected<json> load_robot_type(const std::string& type, const std::vector<fs::path>& search_first) {
   fs::path path = home_dir() / "robots" / "types" / (type + ".json");
   for (const fs::path& dir : search_first) {
-    if (fs::is_regular_file(dir / (type + ".json"))) {
+    if (file_exists(dir / (type + ".json"))) {
       path = dir / (type + ".json");
       break;
     }

@@ -169,6 +169,23 @@ TEST_F(ScenarioTest, FilesThatAreNotAScenarioObjectAreRefusedNamingTheFile) {
   }
 }
 
+// Found by the scenario fuzz target: a spec, variant or type name too long for
+// the file system made std::filesystem throw out of load().
+TEST_F(ScenarioTest, NamesTooLongForTheFileSystemAreErrorsNotExceptions) {
+  const std::string long_name(5000, 'n');
+  auto loaded = load("/tmp/" + long_name + "#" + long_name);
+  ASSERT_FALSE(loaded);
+  loaded = load(variant([&](auto& j) { j["type_dirs"] = {long_name}; }).string());
+  ASSERT_FALSE(loaded);
+  EXPECT_NE(loaded.error().message.find("scenario.type_dirs"), std::string::npos) << loaded.error().message;
+  loaded = load(variant([&](auto& j) {
+                  j["type_dirs"] = {"."};  // searched first: the long name is looked up there
+                  j["robots"]["waffle"]["type"] = long_name;
+                }).string());
+  ASSERT_FALSE(loaded);
+  EXPECT_NE(loaded.error().message.find("scenario.robots.waffle.type"), std::string::npos) << loaded.error().message;
+}
+
 TEST_F(ScenarioTest, AMalformedRobotConfigOrTypeNamesThatFile) {
   const fs::path dir = variant([](auto&) {});
   std::ofstream(dir / "robot_config.json", std::ios::trunc) << R"({"robot_names": ["waffle", 3]})";

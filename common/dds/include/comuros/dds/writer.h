@@ -68,7 +68,7 @@ class Writer {
 
   // Waits until every matched reliable reader acknowledged what was written.
   bool wait_for_acknowledgments(std::chrono::milliseconds timeout) {
-    eprosima::fastrtps::Duration_t max_wait(static_cast<double>(timeout.count()) / 1000.0);
+    eprosima::fastrtps::Duration_t max_wait(static_cast<long double>(timeout.count()) / 1000.0L);
     return writer_->wait_for_acknowledgments(max_wait) == ReturnCode_t::RETCODE_OK;
   }
 

@@ -1,0 +1,4 @@
+local a = 1
+go_to('x')
+function helper() pick(a) end
+count = 2

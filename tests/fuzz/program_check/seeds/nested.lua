@@ -1,0 +1,3 @@
+local function f()
+  return function() os.exit() end
+end
