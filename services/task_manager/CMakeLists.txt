@@ -12,6 +12,7 @@ add_library(comuros_task_manager
   src/text_plan_reader.cpp
   src/robot_names.cpp
   src/plan_verifier.cpp
+  src/input_checks.cpp
   src/belief.cpp
   src/history.cpp
   src/chat_log.cpp

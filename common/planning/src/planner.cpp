@@ -15,6 +15,7 @@
 #include "comuros/planning/standing_orders.h"
 #include "comuros/planning/step_builder.h"
 #include "comuros/planning/text.h"
+#include "comuros/text.h"
 
 namespace comuros::planning {
 
@@ -134,7 +135,15 @@ json plan_world(World world, PlanStats* stats) {
 
   auto add_parsed = [&](GoalWork gw, const std::vector<ParsedGoal>& parsed) {
     for (const auto& p : parsed) {
-      if (!p.problem.empty() && gw.infeasible.empty()) gw.infeasible = p.problem;
+      if (!p.problem.empty() && gw.infeasible.empty()) {
+        gw.infeasible = p.problem;
+        // A command for a robot this team does not have: say which robots there are.
+        if (comuros::text::starts_with(p.problem, "unknown robot")) {
+          std::vector<std::string> names;
+          for (const auto& r : world.robots) names.push_back(r.name);
+          gw.infeasible += " (the robots here are: " + comuros::text::join(names, ", ") + ")";
+        }
+      }
       for (const auto& c : p.clauses) {
         if (c.verb == Verb::kStop) {
           if (!c.robot.empty()) gw.stop_robots.push_back(c.robot);

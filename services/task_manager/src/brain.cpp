@@ -105,6 +105,11 @@ PlanningRound Planner::run(PlanningInput input, const MissionView& mission, cons
 
 Brain::Brain(const scenario::Scenario& scenario, BrainOptions options, Journal& journal, BrainPorts& ports)
     : scenario_(scenario),
+      robot_names_([&scenario] {
+        std::set<std::string> names;
+        for (const scenario::RobotSpec& robot : scenario.robots) names.insert(robot.name);
+        return names;
+      }()),
       options_(options),
       journal_(journal),
       ports_(ports),
@@ -294,6 +299,14 @@ void Brain::on_chat(const ChatMessage& message) {
 void Brain::on_command(const UserCommand& command) {
   handle_pending_inputs();
   if (command.id().empty() || seen_inputs_.count(command.id()) > 0) return;  // a repeat of an accepted command
+  if (Status checked = check_command(command, options_.input_limits); !checked) {
+    // Refused before the journal: nothing accepted earlier changes. The text is never echoed.
+    spdlog::warn("refused user command from '{}': {}", text::valid_utf8(command.source()) ? command.source() : "?",
+                 checked.error().message);
+    const bool id_ok = command.id().size() <= options_.input_limits.max_name_bytes && text::valid_utf8(command.id());
+    say("I cannot accept this message: " + checked.error().message + ".", id_ok ? command.id() : "");
+    return;
+  }
   if (command.kind() == COMMAND_EVENT) return;  // events go through the classifier (comuros/event/raw)
   if (!record(command_record(command))) return;
   const std::string source = command.source().empty() ? "user" : command.source();
@@ -335,6 +348,10 @@ void Brain::handle_command(const journal::Command& command) {
 void Brain::on_event(const ClassifiedEvent& event) {
   handle_pending_inputs();
   if (event.id().empty() || seen_inputs_.count(event.id()) > 0) return;
+  if (Status checked = check_event(event, options_.input_limits); !checked) {
+    spdlog::warn("dropped a classified event: {}", checked.error().message);
+    return;
+  }
   if (!record(event_record(event))) return;
   if (hold(event_record(event))) return;
   handle_event(event_record(event).event());
@@ -389,6 +406,10 @@ void Brain::handle_due_failures(bool all) {
 }
 
 void Brain::on_status(const TaskStatus& status) {
+  if (Status checked = check_task_status(status, options_.input_limits); !checked) {
+    spdlog::warn("dropped a task status: {}", checked.error().message);
+    return;
+  }
   if (!mission_.accepts_status(status.task_id(), status.robot(), status.state())) return;
   if (!record(status_record(status.task_id(), status.robot(), status.state(), status.detail()))) return;
   const Step* step = mission_.step(status.task_id());
@@ -418,6 +439,10 @@ void Brain::on_status(const TaskStatus& status) {
 }
 
 void Brain::on_robot_state(const RobotState& state) {
+  if (Status checked = check_robot_state(state, robot_names_, options_.input_limits); !checked) {
+    spdlog::warn("dropped a robot state (the last good one is kept): {}", checked.error().message);
+    return;
+  }
   belief_.on_robot_state(state);
   handle_pending_inputs();
   if (!state.available()) {

@@ -3,6 +3,8 @@
 #include <functional>
 #include <map>
 
+#include "comuros/text.h"
+
 namespace comuros::task_manager {
 
 using nlohmann::json;
@@ -106,7 +108,8 @@ ReadPlan read_plan(const std::string& model_output, const PlanCheckInput& input)
       if (step.kind == STEP_HUMAN) {
         if (assignee != "human") problems.push_back(where + " is a human step; its assignee must be 'human'");
       } else if (input.robots.count(assignee) == 0) {
-        problems.push_back(where + ".assignees: '" + assignee + "' is not a robot of this scenario (exact names only)");
+        problems.push_back(where + ".assignees: '" + assignee + "' is not a robot of this scenario (exact names only: " +
+                           text::join(std::vector<std::string>(input.robots.begin(), input.robots.end()), ", ") + ")");
       }
     }
     if (step.kind == STEP_STOP && step.assignees.size() != 1) problems.push_back(where + ": a stop step names one robot");

@@ -316,7 +316,7 @@ TEST(BuiltinPlan, NoSubstringMatchingOfRobotNames) {
   EXPECT_EQ(plan["steps"][0]["assignees"], json::array({"drone"}));
   ctx["command"] = "dron go to the dock";
   plan = plan_or_die(ctx);
-  EXPECT_EQ(plan["goals"][0]["reason"], "unknown robot 'dron'");
+  EXPECT_EQ(plan["goals"][0]["reason"].get<std::string>().rfind("unknown robot 'dron' (the robots here are: ", 0), 0u) << plan.dump(2);
 }
 
 TEST(BuiltinPlan, NodeLimitGivesAClearReason) {

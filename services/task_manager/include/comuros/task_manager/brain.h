@@ -38,6 +38,7 @@
 #include "comuros/task_manager/belief.h"
 #include "comuros/task_manager/chat_log.h"
 #include "comuros/task_manager/history.h"
+#include "comuros/task_manager/input_checks.h"
 #include "comuros/task_manager/journal.h"
 #include "comuros/task_manager/mission.h"
 #include "comuros/task_manager/plan_reader.h"
@@ -67,6 +68,9 @@ struct BrainOptions {
   // waits this long for it; failures and an event arriving meanwhile are
   // replanned together, once, from the fresher belief.
   std::chrono::milliseconds failure_settle{1500};
+  // What commands, robot states and statuses from other participants may be
+  // (input_checks.h): longer or malformed ones are refused or dropped.
+  InputLimits input_limits;
 };
 
 class BrainPorts {
@@ -162,6 +166,7 @@ class Brain {
                      const std::vector<std::string>& warnings) const;
 
   const scenario::Scenario& scenario_;
+  std::set<std::string> robot_names_;  // the scenario's robots: states of others are dropped
   BrainOptions options_;
   Journal& journal_;
   BrainPorts& ports_;
