@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include "comuros/clock.h"
+#include "comuros/dds/sample_checks.h"
 #include "comuros/ids.h"
 
 namespace comuros::agent {
@@ -93,6 +94,14 @@ void AgentCore::on_assignment(const TaskAssignment& assignment) {
 
 void AgentCore::on_driver_state(const DriverState& state) {
   if (state.robot() != config_.robot.name) return;
+  // A broken or foreign driver's sample is not passed on: the last good state stays.
+  constexpr std::size_t kMaxEntries = 64, kMaxNameBytes = 256;
+  if (Status checked = dds::check_robot_body(state.pose(), state.battery(), state.descriptors(), state.carrying(),
+                                             state.holding(), kMaxEntries, kMaxNameBytes);
+      !checked) {
+    spdlog::warn("{}: dropped a driver state: {}", config_.robot.name, checked.error().message);
+    return;
+  }
   std::lock_guard<std::mutex> lock(state_mutex_);
   if (driver_state_ && same_state(*driver_state_, state)) return;
   driver_state_ = state;

@@ -2,8 +2,11 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cmath>
+
 #include "comuros/clock.h"
 #include "comuros/dds/names.h"
+#include "comuros/dds/sample_checks.h"
 #include "comuros/ids.h"
 
 namespace comuros::event_classifier {
@@ -72,7 +75,19 @@ EventClassifier::EventClassifier(dds::Participant& participant, const scenario::
                    }),
       raw_reader_(participant, topics::kRawEvent, [this](const RawEvent& event) { on_raw(event); }) {}
 
+Status check_raw_event(const RawEvent& event, const RawEventLimits& limits) {
+  if (Status s = dds::check_text_field(event.id(), "event id", limits.max_name_bytes); !s) return s;
+  if (Status s = dds::check_text_field(event.source(), "event source", limits.max_name_bytes); !s) return s;
+  if (Status s = dds::check_text_field(event.text(), "event text", limits.max_text_bytes); !s) return s;
+  if (!std::isfinite(event.stamp())) return make_error(ErrorCode::kInvalidArgument, "event stamp is not finite");
+  return dds::check_observations(event.observations(), limits.max_observations, limits.max_name_bytes);
+}
+
 void EventClassifier::on_raw(const RawEvent& event) {
+  if (Status checked = check_raw_event(event); !checked) {
+    spdlog::warn("dropped a raw event: {}", checked.error().message);
+    return;
+  }
   Verdict verdict;
   {
     std::lock_guard<std::mutex> lock(mutex_);

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "comuros/testing/isolation.h"
 #include "fake_ports.h"
 
@@ -131,6 +133,33 @@ TEST(AgentCore, StopWhileIdleCompletesAtOnce) {
   ASSERT_TRUE(eventually([&] { return outputs.last_state("stop1") == TASK_COMPLETED; }, 5s));
   EXPECT_EQ(driver.cancel_count, 0);
   EXPECT_EQ(llm.count(), 0u);
+}
+
+// Hostile input: a driver state with out-of-range values is never passed on as
+// the robot's state; the last good one stays (docs/reliability.md).
+TEST(AgentCore, DriverStatesWithOutOfRangeValuesAreDropped) {
+  testing::FakeLlmPort llm({"go_to({4, 0})"});
+  testing::FakeDriverPort driver;
+  testing::RecordingOutputs outputs;
+  AgentCore agent(config(), llm, driver, outputs);
+  DriverState good;
+  good.robot("waffle");
+  good.pose().x(1.0);
+  good.battery(0.5);
+  agent.on_driver_state(good);
+  std::vector<DriverState> bad(6, good);
+  bad[0].pose().x(std::numeric_limits<double>::quiet_NaN());
+  bad[1].pose().theta(std::numeric_limits<double>::infinity());
+  bad[2].battery(-1.0);
+  bad[3].battery(std::numeric_limits<double>::quiet_NaN());
+  bad[4].carrying({std::string(100000, 'b')});
+  bad[5].holding({"\xff"});
+  for (const DriverState& state : bad) agent.on_driver_state(state);
+  ASSERT_EQ(outputs.states_copy().size(), 1u);
+  EXPECT_DOUBLE_EQ(outputs.states_copy()[0].pose().x(), 1.0);
+  good.pose().x(2.0);
+  agent.on_driver_state(good);
+  ASSERT_EQ(outputs.states_copy().size(), 2u);
 }
 
 TEST(AgentCore, RobotStateComesFromTheDriverPlusModeAndTask) {

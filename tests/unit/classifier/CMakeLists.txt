@@ -1,4 +1,4 @@
-add_executable(test_classifier test_burst_filter.cpp test_decision.cpp)
+add_executable(test_classifier test_burst_filter.cpp test_decision.cpp test_raw_event_check.cpp)
 target_link_libraries(test_classifier PRIVATE comuros_event_classifier GTest::gtest_main)
 comuros_target_defaults(test_classifier)
 gtest_discover_tests(test_classifier)

@@ -28,6 +28,17 @@ Expected<Decision> read_decision(const std::string& content);
 const nlohmann::json& decision_schema();
 nlohmann::json classifier_messages(const nlohmann::json& context);
 
+// A raw event from any participant before it is classified: id and source up
+// to 256 bytes, text up to 4000 (the chat's limit), all valid UTF-8, at most
+// 64 observations with finite positions. Failing events are dropped with a
+// logged warning (never classified, never put in the chat).
+struct RawEventLimits {
+  std::size_t max_text_bytes = 4000;
+  std::size_t max_name_bytes = 256;
+  std::size_t max_observations = 64;
+};
+Status check_raw_event(const RawEvent& event, const RawEventLimits& limits = {});
+
 class EventClassifier {
  public:
   EventClassifier(dds::Participant& participant, const scenario::Scenario& scenario,
