@@ -1,6 +1,7 @@
 #include "comuros/dds/participant.h"
 
 #include <cstdlib>
+#include <filesystem>
 #include <sstream>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -39,7 +40,47 @@ ParticipantOptions ParticipantOptions::from_env(std::string process_name) {
   options.shared_memory = env::integer("COMUROS_SHM", 0, 0, 1) == 1;
   options.lease = std::chrono::milliseconds(env::integer("COMUROS_LEASE_MS", 2000, 300, 600000));
   options.announcement = std::max(std::chrono::milliseconds(100), options.lease / 4);
+  options.security_dir = env::string("COMUROS_SECURITY_DIR", "");
+  options.identity = env::string("COMUROS_IDENTITY", identity_for(options.name));
   return options;
+}
+
+std::string ParticipantOptions::identity_for(const std::string& process_name) {
+  const auto slash = process_name.find('/');
+  if (slash != std::string::npos) {
+    const std::string role = process_name.substr(0, slash);
+    const std::string robot = process_name.substr(slash + 1);
+    if (role == "robot-agent") return "agent." + robot;
+    if (role == "driver-sim" || role == "driver-ros2") return "driver." + robot;
+  }
+  if (process_name.rfind("comuros-", 0) == 0) return "cli";
+  return process_name;
+}
+
+std::map<std::string, std::string> security_properties(const ParticipantOptions& options) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(options.security_dir) / options.identity;
+  const auto file = [&](const char* name) {
+    const fs::path path = dir / name;
+    if (!fs::is_regular_file(path)) {
+      throw ConfigError("COMUROS_SECURITY_DIR: identity '" + options.identity + "' has no " + path.string() +
+                        " (make it with deploy/security/make-identities.sh " + options.security_dir +
+                        ", or set COMUROS_IDENTITY to one of the directories there)");
+    }
+    return "file://" + fs::absolute(path).string();
+  };
+  if (options.identity.empty()) throw ConfigError("COMUROS_IDENTITY is empty while COMUROS_SECURITY_DIR is set");
+  const std::string auth = "dds.sec.auth.builtin.PKI-DH.";
+  const std::string access = "dds.sec.access.builtin.Access-Permissions.";
+  return {{"dds.sec.auth.plugin", "builtin.PKI-DH"},
+          {auth + "identity_ca", file("identity_ca.cert.pem")},
+          {auth + "identity_certificate", file("cert.pem")},
+          {auth + "private_key", file("key.pem")},
+          {"dds.sec.access.plugin", "builtin.Access-Permissions"},
+          {access + "permissions_ca", file("permissions_ca.cert.pem")},
+          {access + "governance", file("governance.p7s")},
+          {access + "permissions", file("permissions.p7s")},
+          {"dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC"}};
 }
 
 Participant::Participant(ParticipantOptions options) : options_(std::move(options)) {
@@ -74,9 +115,20 @@ Participant::Participant(ParticipantOptions options) : options_(std::move(option
     qos.wire_protocol().builtin.initialPeersList.push_back(locator);
   }
 
+  if (!options_.security_dir.empty()) {
+    for (const auto& [name, value] : security_properties(options_)) {
+      qos.properties().properties().emplace_back(name, value);
+    }
+  }
+
   participant_ = factory->create_participant(options_.domain_id, qos);
   if (participant_ == nullptr) {
-    throw DdsError("cannot create a DDS participant on domain " + std::to_string(options_.domain_id));
+    // With security on, Fast DDS logs the plugin's reason (bad signature,
+    // expired certificate, subject not in the permissions) before this.
+    throw DdsError("cannot create a DDS participant on domain " + std::to_string(options_.domain_id) +
+                   (options_.security_dir.empty() ? std::string()
+                                                  : " with identity '" + options_.identity + "' from " +
+                                                        options_.security_dir + " (see the Fast DDS security error above)"));
   }
   fdds::PublisherQos pub_qos = participant_->get_default_publisher_qos();
   fdds::SubscriberQos sub_qos = participant_->get_default_subscriber_qos();

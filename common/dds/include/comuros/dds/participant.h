@@ -31,12 +31,28 @@ struct ParticipantOptions {
   bool shared_memory = false;
   std::chrono::milliseconds lease{2000};
   std::chrono::milliseconds announcement{500};
+  // DDS-Security (docs/security.md): "" = off. When set, the participant
+  // authenticates as <security_dir>/<identity>/ (made by
+  // deploy/security/make-identities.sh) and Fast DDS's builtin PKI-DH,
+  // Access-Permissions and AES-GCM-GMAC plugins are turned on.
+  std::string security_dir;
+  std::string identity;
 
   // Reads COMUROS_DOMAIN, COMUROS_PARTITION, COMUROS_INTERFACE, COMUROS_PEERS
   // (comma separated), COMUROS_SHM (1 enables shared memory), COMUROS_LEASE_MS.
   // Throws ConfigError on malformed values.
   static ParticipantOptions from_env(std::string process_name);
+  // The identity a process uses when COMUROS_IDENTITY is not set, so one
+  // COMUROS_SECURITY_DIR serves a whole system started by `comuros demo`:
+  // robot-agent/R -> agent.R, driver-sim/R and driver-ros2/R -> driver.R,
+  // comuros-* (the CLI) -> cli, anything else -> its own name.
+  static std::string identity_for(const std::string& process_name);
 };
+
+// Fast DDS property name -> value that turns on the builtin security plugins
+// for `options.identity` in `options.security_dir`. Throws ConfigError naming
+// the missing file when the identity is incomplete.
+std::map<std::string, std::string> security_properties(const ParticipantOptions& options);
 
 class Participant {
  public:
