@@ -21,10 +21,14 @@ add_library(comuros_task_manager
   src/records.cpp
   src/planning_input.cpp
   src/brain.cpp
+  src/robot_identity.cpp
   src/task_manager.cpp)
 target_include_directories(comuros_task_manager PUBLIC include)
 target_link_libraries(comuros_task_manager PUBLIC comuros_dds comuros_scenario comuros_planning
                                                   comuros_task_manager_journal_proto)
+# OpenSSL: the robot identity check hashes the agents' certificate subjects (robot_identity.h).
+find_package(OpenSSL REQUIRED)
+target_link_libraries(comuros_task_manager PRIVATE OpenSSL::Crypto)
 comuros_target_defaults(comuros_task_manager)
 
 add_executable(comuros-task-manager src/main.cpp)

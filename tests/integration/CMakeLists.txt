@@ -24,3 +24,9 @@ target_link_libraries(test_scenarios PRIVATE comuros_testing comuros_process GTe
 target_compile_definitions(test_scenarios PRIVATE COMUROS_BIN_DIR="${CMAKE_BINARY_DIR}/bin" COMUROS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 comuros_target_defaults(test_scenarios)
 gtest_discover_tests(test_scenarios DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 240 LABELS integration)
+# DDS-Security: identities from deploy/security/make-identities.sh, secured mission, outsiders, impostor.
+add_executable(test_security test_security.cpp)
+target_link_libraries(test_security PRIVATE comuros_testing comuros_process comuros_task_manager GTest::gtest_main)
+target_compile_definitions(test_security PRIVATE COMUROS_BIN_DIR="${CMAKE_BINARY_DIR}/bin" COMUROS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+comuros_target_defaults(test_security)
+gtest_discover_tests(test_security DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300 LABELS integration)

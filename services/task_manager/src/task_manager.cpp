@@ -20,11 +20,21 @@ TaskManager::TaskManager(dds::Participant& participant, const scenario::Scenario
   thread_ = std::thread([this] { run(); });
   chat_reader_ = std::make_unique<dds::Reader<ChatMessage>>(participant, topics::kChat,
                                                             [this](const ChatMessage& m) { enqueue(m); });
-  robot_reader_ = std::make_unique<dds::Reader<RobotState>>(
-      participant, topics::kRobotState, [this](const RobotState& s) { enqueue(s); },
+  if (!participant.options().security_dir.empty()) {
+    std::vector<std::string> robots;
+    for (const auto& robot : scenario_.robots) robots.push_back(robot.name);
+    identities_ = RobotIdentities::load(participant.options().security_dir, robots);
+  }
+  robot_reader_ = std::make_unique<IdentifiedReader<RobotState>>(
+      participant, topics::kRobotState,
+      [this](const RobotState& s, const GuidPrefixBytes& writer) {
+        if (speaks_for(writer, s.robot(), "robot_state")) enqueue(s);
+      },
       [this](const RobotState& key, dds::InstanceGone) { enqueue(RobotGone{key.robot()}); });
-  status_reader_ = std::make_unique<dds::Reader<TaskStatus>>(participant, topics::kTaskStatus,
-                                                             [this](const TaskStatus& s) { enqueue(s); });
+  status_reader_ = std::make_unique<IdentifiedReader<TaskStatus>>(
+      participant, topics::kTaskStatus, [this](const TaskStatus& s, const GuidPrefixBytes& writer) {
+        if (speaks_for(writer, s.robot(), "task_status")) enqueue(s);
+      });
   event_reader_ = std::make_unique<dds::Reader<ClassifiedEvent>>(participant, topics::kClassifiedEvent,
                                                                  [this](const ClassifiedEvent& e) { enqueue(e); });
   command_reader_ = std::make_unique<dds::Reader<UserCommand>>(participant, topics::kUserCommand,
@@ -44,6 +54,17 @@ TaskManager::~TaskManager() {
   queue_ready_.notify_all();
   thread_.join();
   history_replier_.reset();
+}
+
+bool TaskManager::speaks_for(const GuidPrefixBytes& writer, const std::string& robot, const char* topic) {
+  if (identities_.may_speak_for(writer, robot)) return true;
+  // Warn once per robot: a compromised agent may repeat this at tens of hertz.
+  std::lock_guard<std::mutex> lock(queue_mutex_);
+  if (impostor_warned_.insert(robot).second) {
+    spdlog::warn("dropping {} about robot '{}' from a participant that is not agent.{} (DDS-Security identity check)",
+                 topic, robot, robot);
+  }
+  return false;
 }
 
 void TaskManager::enqueue(Input input) {

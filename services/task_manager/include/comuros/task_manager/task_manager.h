@@ -9,6 +9,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 #include <thread>
 #include <variant>
@@ -20,6 +21,7 @@
 #include "comuros/scenario/scenario.h"
 #include "comuros/task_manager/brain.h"
 #include "comuros/task_manager/journal.h"
+#include "comuros/task_manager/robot_identity.h"
 
 namespace comuros::task_manager {
 
@@ -43,6 +45,8 @@ class TaskManager final : private BrainPorts {
   using Input = std::variant<UserCommand, ClassifiedEvent, TaskStatus, RobotState, RobotGone, ChatMessage>;
 
   void enqueue(Input input);
+  // False (and a warning, once per robot) when the writer is not robot's agent.
+  bool speaks_for(const GuidPrefixBytes& writer, const std::string& robot, const char* topic);
   void run();
   void serve_chat_history(const ChatHistoryRequest& request, std::function<void(ChatHistoryReply)> reply) const;
 
@@ -72,8 +76,10 @@ class TaskManager final : private BrainPorts {
 
   // Readers last: they feed the queue as soon as they exist.
   std::unique_ptr<dds::Reader<ChatMessage>> chat_reader_;
-  std::unique_ptr<dds::Reader<RobotState>> robot_reader_;
-  std::unique_ptr<dds::Reader<TaskStatus>> status_reader_;
+  std::set<std::string> impostor_warned_;  // guarded by queue_mutex_
+  RobotIdentities identities_;  // who may speak for which robot (security on)
+  std::unique_ptr<IdentifiedReader<RobotState>> robot_reader_;
+  std::unique_ptr<IdentifiedReader<TaskStatus>> status_reader_;
   std::unique_ptr<dds::Reader<ClassifiedEvent>> event_reader_;
   std::unique_ptr<dds::Reader<UserCommand>> command_reader_;
 };
