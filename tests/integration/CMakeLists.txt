@@ -30,3 +30,9 @@ target_link_libraries(test_security PRIVATE comuros_testing comuros_process comu
 target_compile_definitions(test_security PRIVATE COMUROS_BIN_DIR="${CMAKE_BINARY_DIR}/bin" COMUROS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 comuros_target_defaults(test_security)
 gtest_discover_tests(test_security DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300 LABELS integration)
+# Network namespaces + veth per host, a robot's link cut mid-mission (needs root).
+add_executable(test_multihost test_multihost.cpp)
+target_link_libraries(test_multihost PRIVATE comuros_testing comuros_process GTest::gtest_main)
+target_compile_definitions(test_multihost PRIVATE COMUROS_BIN_DIR="${CMAKE_BINARY_DIR}/bin" COMUROS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+comuros_target_defaults(test_multihost)
+gtest_discover_tests(test_multihost DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300 LABELS integration RUN_SERIAL TRUE)
