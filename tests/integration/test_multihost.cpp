@@ -12,6 +12,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
 #include <map>
 #include <mutex>
 #include <set>
@@ -82,10 +85,9 @@ class Network {
       root_links_.push_back(inside);
       return "";
     }
-    if (!run("ip link set " + bridge_side + " netns " + core_, error)) {
-      if (ns.empty()) return "";
-      return "";
-    }
+    // Until moved, the bridge side is in the root namespace; deleting the
+    // inside end (with its namespace) deletes its peer too.
+    if (!run("ip link set " + bridge_side + " netns " + core_, error)) return "";
     const std::string in = ns.empty() ? "" : "ip netns exec " + ns + " ";
     const std::string at_core = "ip netns exec " + core_ + " ";
     if (!run(in + "ip addr add " + address(host) + "/24 dev " + inside, error) ||
