@@ -17,6 +17,8 @@
 #include <sstream>
 #include <thread>
 
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+
 #include "comuros/dds/reader.h"
 #include "comuros/dds/topics.h"
 #include "comuros/dds/writer.h"
@@ -87,7 +89,12 @@ struct Listener {
           std::lock_guard<std::mutex> lock(tap.mutex);
           if (!tap.plan || plan.revision() >= tap.plan->revision()) tap.plan = plan;
         }),
-        assignments(p, topics::kTaskAssignment, [&tap](const TaskAssignment&) { tap.count("task_assignment"); }),
+        assignments(p, topics::kTaskAssignment,
+                    [&tap](const TaskAssignment& a) {
+                      // An outsider's own assignment writer matches its own reader: not a leak.
+                      if (a.task_id().rfind("plain", 0) != 0 && a.task_id().rfind("foreign", 0) != 0)
+                        tap.count("task_assignment");
+                    }),
         statuses(p, topics::kTaskStatus, [&tap](const TaskStatus& s) {
           tap.count("task_status");
           std::lock_guard<std::mutex> lock(tap.mutex);
@@ -103,8 +110,10 @@ struct Listener {
 
 // The writes an intruder tries: a command, an assignment for burger, a raw event.
 struct Intruder {
-  explicit Intruder(dds::Participant& p)
-      : commands(p, topics::kUserCommand), assignments(p, topics::kTaskAssignment), events(p, topics::kRawEvent) {}
+  // `assigner` writes the assignments: a foreign identity needs one whose own
+  // (foreign-signed) permissions allow it, or Fast DDS refuses the writer locally.
+  Intruder(dds::Participant& p, dds::Participant& assigner)
+      : commands(p, topics::kUserCommand), assignments(assigner, topics::kTaskAssignment), events(p, topics::kRawEvent) {}
   void attack(const std::string& tag) {
     UserCommand command;
     command.id(tag + "-cmd");
@@ -125,7 +134,11 @@ struct Intruder {
     event.text("the green object fell off the robot dog");
     (void)events.write(event);
   }
-  int matched() const { return commands.matched_readers() + assignments.matched_readers() + events.matched_readers(); }
+  // Secured services never match: only the outsider's own assignment reader does.
+  std::string matched() const {
+    return std::to_string(commands.matched_readers()) + "/" + std::to_string(assignments.matched_readers()) + "/" +
+           std::to_string(events.matched_readers());
+  }
   dds::Writer<UserCommand> commands;
   dds::Writer<TaskAssignment> assignments;
   dds::Writer<RawEvent> events;
@@ -237,11 +250,12 @@ TEST_F(Security, MissionRunsSecuredAndOutsidersCanNeitherReadNorWrite) {
   dds::Participant plain(testing::participant_options(isolation, "plain-intruder"));
   Tap plain_seen;
   Listener plain_listen(plain, plain_seen);
-  Intruder plain_writes(plain);
+  Intruder plain_writes(plain, plain);
   dds::Participant foreign(secured(isolation, "cli", work_ / "foreign"));
   Tap foreign_seen;
   Listener foreign_listen(foreign, foreign_seen);
-  Intruder foreign_writes(foreign);
+  dds::Participant foreign_tm(secured(isolation, "task-manager", work_ / "foreign"));
+  Intruder foreign_writes(foreign, foreign_tm);
   // Burger's own agent identity, speaking for waffle.
   dds::Participant impostor(secured(isolation, "agent.burger", ids));
   dds::Writer<RobotState> fake_state(impostor, topics::kRobotState);
@@ -312,8 +326,8 @@ TEST_F(Security, MissionRunsSecuredAndOutsidersCanNeitherReadNorWrite) {
     for (const char* topic : {"chat", "plan", "task_assignment", "task_status", "robot_state"})
       EXPECT_EQ(tap->of(topic), 0) << (tap == &plain_seen ? "unsecured" : "foreign") << " participant read " << topic;
   }
-  EXPECT_EQ(plain_writes.matched(), 0);
-  EXPECT_EQ(foreign_writes.matched(), 0);
+  EXPECT_EQ(plain_writes.matched(), "0/1/0") << "matched readers of command/assignment/event";
+  EXPECT_EQ(foreign_writes.matched(), "0/1/0") << "matched readers of command/assignment/event";
   for (const std::string tag : {"plain", "plain2", "foreign", "foreign2"}) {
     EXPECT_FALSE(any_goal_from(seen, tag + "-cmd")) << tag << "'s command was planned";
     std::lock_guard<std::mutex> lock(seen.mutex);
