@@ -246,20 +246,6 @@ TEST_F(Security, MissionRunsSecuredAndOutsidersCanNeitherReadNorWrite) {
   });
   dds::Writer<UserCommand> commands(observer, topics::kUserCommand);
 
-  // Outsiders: no security at all, and a valid-looking identity from another CA.
-  dds::Participant plain(testing::participant_options(isolation, "plain-intruder"));
-  Tap plain_seen;
-  Listener plain_listen(plain, plain_seen);
-  Intruder plain_writes(plain, plain);
-  dds::Participant foreign(secured(isolation, "cli", work_ / "foreign"));
-  Tap foreign_seen;
-  Listener foreign_listen(foreign, foreign_seen);
-  dds::Participant foreign_tm(secured(isolation, "task-manager", work_ / "foreign"));
-  Intruder foreign_writes(foreign, foreign_tm);
-  // Burger's own agent identity, speaking for waffle.
-  dds::Participant impostor(secured(isolation, "agent.burger", ids));
-  dds::Writer<RobotState> fake_state(impostor, topics::kRobotState);
-
   const fs::path bin(COMUROS_BIN_DIR);
   const std::map<std::string, std::string> env{{"COMUROS_DOMAIN", std::to_string(isolation.domain_id)},
                                                {"COMUROS_PARTITION", isolation.partition},
@@ -289,6 +275,24 @@ TEST_F(Security, MissionRunsSecuredAndOutsidersCanNeitherReadNorWrite) {
     return seen.ready.size() >= 10;
   }, 90s)) << "the secured system did not come up\n" << dump();
   ASSERT_TRUE(commands.wait_for_readers(1, 10s));
+
+  // Outsiders: no security at all, and a valid-looking identity from another CA;
+  // and burger's own agent identity, speaking for waffle. Made once the system
+  // is up: Fast DDS 2.9 gives up a PKI-DH handshake after a fixed number of
+  // resends, and 14 secured participants handshaking at once on a loaded
+  // 2-core machine sometimes left one pair unmatched (docs/security.md).
+  dds::Participant plain(testing::participant_options(isolation, "plain-intruder"));
+  Tap plain_seen;
+  Listener plain_listen(plain, plain_seen);
+  Intruder plain_writes(plain, plain);
+  dds::Participant foreign(secured(isolation, "cli", work_ / "foreign"));
+  Tap foreign_seen;
+  Listener foreign_listen(foreign, foreign_seen);
+  dds::Participant foreign_tm(secured(isolation, "task-manager", work_ / "foreign"));
+  Intruder foreign_writes(foreign, foreign_tm);
+  dds::Participant impostor(secured(isolation, "agent.burger", ids));
+  dds::Writer<RobotState> fake_state(impostor, topics::kRobotState);
+  ASSERT_TRUE(fake_state.wait_for_readers(1, 20s)) << "the task manager's robot_state reader never matched the impostor";
 
   // Before the mission, and again while it runs: outsiders write.
   plain_writes.attack("plain");
