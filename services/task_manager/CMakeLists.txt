@@ -20,6 +20,7 @@ add_library(comuros_task_manager
   src/journal.cpp
   src/records.cpp
   src/planning_input.cpp
+  src/planning_session.cpp
   src/brain.cpp
   src/robot_identity.cpp
   src/task_manager.cpp)

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <vector>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -17,12 +19,17 @@ namespace fs = std::filesystem;
 class ScenarioTest : public ::testing::Test {
  protected:
   void SetUp() override { setenv("COMUROS_HOME", COMUROS_SOURCE_DIR, 1); }
+  void TearDown() override {
+    std::error_code ignored;
+    for (const fs::path& dir : scratch_) fs::remove_all(dir, ignored);
+  }
 
   // A scratch copy of hardware_experiment with `edit` applied to scenario.json.
   fs::path variant(const std::function<void(nlohmann::json&)>& edit) {
     const fs::path dir = fs::temp_directory_path() / ("comuros-scenario-" + std::to_string(::getpid()) + "-" +
                                                       std::to_string(counter_++));
     fs::create_directories(dir);
+    scratch_.push_back(dir);
     const fs::path source = fs::path(COMUROS_SOURCE_DIR) / "scenarios" / "hardware_experiment";
     fs::copy_file(source / "robot_config.json", dir / "robot_config.json", fs::copy_options::overwrite_existing);
     std::ifstream in(source / "scenario.json");
@@ -32,6 +39,7 @@ class ScenarioTest : public ::testing::Test {
     return dir;
   }
   int counter_ = 0;
+  std::vector<fs::path> scratch_;  // removed after each test
 };
 
 TEST_F(ScenarioTest, LoadsByNameFolderOrFile) {
@@ -60,6 +68,23 @@ TEST_F(ScenarioTest, HardwareExperimentHasTheRobotsOfTheOriginalConfig) {
   EXPECT_EQ(robots_json(*loaded).size(), 3u);
 }
 
+TEST_F(ScenarioTest, AVariantIsMergedOverTheFile) {
+  auto base = load("hardware_experiment");
+  auto quiet = load("hardware_experiment#irrelevant-event");
+  ASSERT_TRUE(base) << base.error().message;
+  ASSERT_TRUE(quiet) << quiet.error().message;
+  EXPECT_EQ(quiet->variant, "irrelevant-event");
+  EXPECT_FALSE(base->disruptions.empty());
+  EXPECT_TRUE(quiet->disruptions.empty());
+  ASSERT_EQ(quiet->demo_steps.size(), 2u);
+  EXPECT_EQ(quiet->demo_steps[1].event, "It stopped raining outside");
+  EXPECT_EQ(quiet->robots.size(), base->robots.size());
+  auto unknown = load("hardware_experiment#sunny");
+  ASSERT_FALSE(unknown);
+  EXPECT_NE(unknown.error().message.find("no variant 'sunny' (known: irrelevant-event)"), std::string::npos)
+      << unknown.error().message;
+}
+
 TEST_F(ScenarioTest, UnknownNameSaysWhereItLooked) {
   auto loaded = load("no_such_scenario");
   ASSERT_FALSE(loaded);
@@ -76,7 +101,11 @@ TEST_F(ScenarioTest, ErrorsNameTheField) {
       {[](auto& j) { j["robots"].erase("burger"); }, "scenario.robots.burger: missing"},
       {[](auto& j) { j["robots"]["waffle"]["type"] = "hovercraft"; }, "scenario.robots.waffle.type"},
       {[](auto& j) { j["objects"]["bottle"].erase("position"); }, "scenario.objects.bottle.position"},
-      {[](auto& j) { j["objects"]["green_object"]["on"] = "robot"; }, "'robot' is neither floor nor a robot"},
+      {[](auto& j) { j["objects"]["green_object"]["on"] = "robot"; }, "'robot' is neither floor, a place nor a robot"},
+      {[](auto& j) { j["intents"] = nlohmann::json::array({{{"means", "go home"}}}); }, "scenario.intents[0].phrases: missing"},
+      {[](auto& j) { j["intents"] = nlohmann::json::array({{{"phrases", {"hi"}}, {"means", "x"}, {"cancels", "all"}}}); },
+       "scenario.intents[0].cancels"},
+      {[](auto& j) { j["demo"]["steps"] = nlohmann::json::array({{{"say", "a"}, {"event", "b"}}}); }, "give exactly one of say"},
       {[](auto& j) { j["disruptions"][0]["object"] = "cup"; }, "scenario.disruptions[0].object"},
       {[](auto& j) { j["demo"]["steps"][0]["wait_for"] = "soon"; }, "scenario.demo.steps[0].wait_for"},
       {[](auto& j) { j["robots"]["drone"] = {{"type", "diff_drive"}}; }, "scenario.robots.drone: not in robot_names"},
