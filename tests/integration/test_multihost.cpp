@@ -4,9 +4,11 @@
 // in the root namespace on a veth of its own. Discovery is unicast
 // (COMUROS_PEERS) with COMUROS_INTERFACE pinned to the namespace's address, so
 // it does not depend on multicast across the bridge (docs/multihost.md).
-// Mid-mission waffle's link is cut: the task manager must notice within the
-// lease, mark it lost and replan its unfinished work to another robot; when
-// the link returns, waffle's state is seen again.
+// Mid-mission the link of the robot doing the work is cut: the task manager
+// must notice within the lease, fail its step and replan the goal to another
+// robot; when the link returns, the robot's state arrives again and a new
+// goal for it is assigned to it and completes. Everything is checked on what
+// crosses DDS (plans, assignments, robot states), not on log or chat text.
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -124,7 +126,11 @@ struct Seen {
   std::vector<std::string> chat;
   std::vector<std::pair<std::string, std::string>> assignments;  // robot, task id
   std::map<std::string, Clock::time_point> last_state;
-  std::optional<Clock::time_point> lost_said;
+  // The robot whose link is cut, and when the first plan arrived in which a
+  // step of its had FAILED (the task manager's verdict "lost", on DDS).
+  std::string victim;
+  std::optional<Clock::time_point> victim_step_failed;
+  std::string victim_failed_detail;
   std::string dump() {
     std::lock_guard<std::mutex> lock(mutex);
     std::string out = "chat:\n";
@@ -151,7 +157,17 @@ bool goal_state(Seen& seen, const std::string& origin, TaskState wanted) {
 
 TEST(MultiHost, RobotHostCutMidMissionIsLostReplannedAndRejoins) {
   if (geteuid() != 0) {
-    FAIL() << "needs root for ip netns and veth (run the integration tests as root)";
+    GTEST_SKIP() << "SKIPPED: needs root for ip netns and veth pairs (run the integration tests as root)";
+  }
+  {
+    // Root is not enough in every container: try the one operation we need.
+    const std::string probe = "cmrprobe" + std::to_string(getpid());
+    std::string out;
+    if (sh("ip netns add " + probe, &out) != 0) {
+      GTEST_SKIP() << "SKIPPED: cannot create a network namespace here (" << out
+                   << "); the test needs CAP_SYS_ADMIN and CAP_NET_ADMIN";
+    }
+    sh("ip netns del " + probe);
   }
   const std::vector<std::string> robots{"robot_dog", "waffle", "burger"};
   const auto isolation = testing::make_isolation();
@@ -187,6 +203,18 @@ TEST(MultiHost, RobotHostCutMidMissionIsLostReplannedAndRejoins) {
   dds::Reader<Plan> plans(participant, topics::kPlan, [&](const Plan& p) {
     std::lock_guard<std::mutex> lock(seen.mutex);
     if (!seen.plan || p.revision() >= seen.plan->revision()) seen.plan = p;
+    for (const PlanStep& step : p.steps()) {
+      const bool victims = !seen.victim.empty() &&
+                           std::find(step.assignees().begin(), step.assignees().end(), seen.victim) != step.assignees().end();
+      // FAILED when the task manager takes the step from the lost robot; the
+      // replanning right after may already have made it CANCELLED (the plan
+      // topic keeps only the latest revision).
+      const bool taken = step.state() == TASK_FAILED || step.state() == TASK_CANCELLED;
+      if (victims && taken && !seen.victim_step_failed) {
+        seen.victim_step_failed = Clock::now();
+        seen.victim_failed_detail = step.id() + ": " + step.detail();
+      }
+    }
   });
   dds::Reader<ServiceStatus> services(participant, topics::kServiceStatus, [&](const ServiceStatus& s) {
     std::lock_guard<std::mutex> lock(seen.mutex);
@@ -195,7 +223,6 @@ TEST(MultiHost, RobotHostCutMidMissionIsLostReplannedAndRejoins) {
   dds::Reader<ChatMessage> chat(participant, topics::kChat, [&](const ChatMessage& m) {
     std::lock_guard<std::mutex> lock(seen.mutex);
     seen.chat.push_back(m.source() + ": " + m.text());
-    if (!seen.lost_said && m.text().find("Robot waffle is lost") != std::string::npos) seen.lost_said = Clock::now();
   });
   dds::Reader<TaskAssignment> assignments(participant, topics::kTaskAssignment, [&](const TaskAssignment& a) {
     std::lock_guard<std::mutex> lock(seen.mutex);
@@ -219,7 +246,7 @@ TEST(MultiHost, RobotHostCutMidMissionIsLostReplannedAndRejoins) {
                                               {"COMUROS_HOME", COMUROS_SOURCE_DIR},
                                               {"COMUROS_INTERFACE", net.address(host)},
                                               {"COMUROS_PEERS", all_peers},
-                                              {"COMUROS_LEASE_MS", std::to_string(lease_ms)}};
+                                              {"COMUROS_LEASE_MS", std::to_string(lease_ms)}, {"COMUROS_LOG_LEVEL", "info"}};
   };
   // `ip netns exec NS program args...`: the child runs on that host.
   const auto on_host = [&](const std::string& ns, const std::string& name, const fs::path& program,
@@ -257,50 +284,90 @@ TEST(MultiHost, RobotHostCutMidMissionIsLostReplannedAndRejoins) {
   command.id("cmd-1");
   command.kind(COMMAND_SAY);
   command.source("user");
-  command.text("waffle go to the bottle");
+  // No robot named: the planner picks one; that robot's host is cut.
+  command.text("go to the bottle");
   ASSERT_TRUE(commands.write(command));
   ASSERT_TRUE(testing::eventually([&] { return goal_state(seen, "cmd-1", TASK_IN_PROGRESS); }, 40s)) << seen.dump();
+  std::string victim;
+  ASSERT_TRUE(testing::eventually([&] {
+    std::lock_guard<std::mutex> lock(seen.mutex);
+    if (seen.assignments.empty()) return false;
+    victim = seen.victim = seen.assignments.front().first;
+    return true;
+  }, 10s)) << seen.dump();
+  std::this_thread::sleep_for(500ms);  // under way
 
-  // Cut waffle's host off mid-task.
-  ASSERT_TRUE(net.set_link(cut_link_of["waffle"], false, error)) << error;
+  ASSERT_TRUE(net.set_link(cut_link_of[victim], false, error)) << error;
   const auto cut_at = Clock::now();
   const bool noticed = testing::eventually([&] {
     std::lock_guard<std::mutex> lock(seen.mutex);
-    return seen.lost_said.has_value();
+    return seen.victim_step_failed.has_value();
   }, std::chrono::milliseconds(lease_ms * 4 + 3000));
-  ASSERT_TRUE(noticed) << "the task manager never said waffle is lost\n" << seen.dump();
-  const auto noticed_ms = std::chrono::duration_cast<std::chrono::milliseconds>(*seen.lost_said - cut_at).count();
-  std::cout << "[multihost] waffle lost " << noticed_ms << " ms after its link went down (participant lease "
-            << lease_ms << " ms, robot_state liveliness 3000 ms)\n";
-  // Liveliness on robot_state is 3 s and the participant lease 2 s: whichever
-  // fires first, plus one announcement period and the reader's poll.
-  EXPECT_LE(noticed_ms, 3000 + lease_ms / 4 + 1000) << "not noticed within the lease";
+  ASSERT_TRUE(noticed) << "the task manager never failed " << victim << "'s step (robot lost)\n" << seen.dump();
+  const auto noticed_ms = std::chrono::duration_cast<std::chrono::milliseconds>(*seen.victim_step_failed - cut_at).count();
+  std::cout << "[multihost] " << victim << " lost " << noticed_ms << " ms after its link went down (lease " << lease_ms
+            << " ms; step " << seen.victim_failed_detail << ")\n";
+  // The participant lease and robot_state's liveliness are both the configured
+  // lease; the last message before the cut may be up to one announcement
+  // period (a quarter lease) old. One second for the task manager to replan
+  // and the plan to arrive on a loaded machine.
+  EXPECT_LE(noticed_ms, lease_ms + lease_ms / 4 + 1000) << "not noticed within the lease";
+  EXPECT_GE(noticed_ms, lease_ms / 2) << "noticed before any lease could expire: not the cut that did it";
 
-  // Waffle's unfinished work goes to another robot.
+  // Its unfinished work goes to another robot: a step of the same goal,
+  // assigned (as sent on comuros/task_assignment) to someone else.
   const bool replanned = testing::eventually([&] {
     std::lock_guard<std::mutex> lock(seen.mutex);
-    for (const auto& [robot, task] : seen.assignments)
-      if (robot != "waffle") return true;
+    if (!seen.plan) return false;
+    std::string goal;
+    for (const PlanGoal& g : seen.plan->goals())
+      if (g.origin() == "cmd-1") goal = g.id();
+    for (const PlanStep& step : seen.plan->steps()) {
+      if (step.goal() != goal || step.state() == TASK_FAILED) continue;
+      for (const auto& [robot, task] : seen.assignments)
+        if (robot != victim && task == step.id()) return true;
+    }
     return false;
   }, 40s);
-  EXPECT_TRUE(replanned) << "waffle's work was not reassigned\n" << seen.dump();
+  EXPECT_TRUE(replanned) << victim << "'s work was not reassigned\n" << seen.dump();
 
-  // The link returns: waffle rejoins (its state is seen again).
-  ASSERT_TRUE(net.set_link(cut_link_of["waffle"], true, error)) << error;
+  // The link returns: the robot rejoins (its state arrives again) ...
+  ASSERT_TRUE(net.set_link(cut_link_of[victim], true, error)) << error;
   const auto restored_at = Clock::now();
   const bool rejoined = testing::eventually([&] {
     std::lock_guard<std::mutex> lock(seen.mutex);
-    return seen.last_state["waffle"] > restored_at;
+    return seen.last_state[victim] > restored_at;
   }, 30s);
-  EXPECT_TRUE(rejoined) << "waffle's RobotState was not seen after the link returned\n" << seen.dump();
+  EXPECT_TRUE(rejoined) << victim << "'s RobotState was not seen after the link returned\n" << seen.dump();
   if (rejoined) {
     std::lock_guard<std::mutex> lock(seen.mutex);
-    std::cout << "[multihost] waffle's state seen again "
-              << std::chrono::duration_cast<std::chrono::milliseconds>(seen.last_state["waffle"] - restored_at).count()
+    std::cout << "[multihost] " << victim << "'s state seen again "
+              << std::chrono::duration_cast<std::chrono::milliseconds>(seen.last_state[victim] - restored_at).count()
               << " ms after the link came back\n";
   }
   const bool completed = testing::eventually([&] { return goal_state(seen, "cmd-1", TASK_COMPLETED); }, 60s);
   EXPECT_TRUE(completed) << "the replanned goal did not complete\n" << seen.dump();
+
+  // ... and is used again: a new goal for it is assigned to it and completes.
+  command.id("cmd-2");
+  command.text(victim + " go to home");
+  ASSERT_TRUE(commands.write(command));
+  const bool used_again = testing::eventually([&] { return goal_state(seen, "cmd-2", TASK_COMPLETED); }, 60s);
+  EXPECT_TRUE(used_again) << victim << "'s new goal did not complete after it rejoined\n" << seen.dump();
+  {
+    std::lock_guard<std::mutex> lock(seen.mutex);
+    std::string goal;
+    if (seen.plan)
+      for (const PlanGoal& g : seen.plan->goals())
+        if (g.origin() == "cmd-2") goal = g.id();
+    bool to_victim = false;
+    if (seen.plan)
+      for (const PlanStep& step : seen.plan->steps())
+        if (step.goal() == goal)
+          for (const auto& [robot, task] : seen.assignments)
+            if (robot == victim && task == step.id()) to_victim = true;
+    EXPECT_TRUE(to_victim) << "the new goal was not assigned to " << victim << "\n";
+  }
   if (!HasFailure()) fs::remove_all(work);
 }
 

@@ -160,6 +160,13 @@ Participant::Participant(ParticipantOptions options) : options_(std::move(option
   // come from the options.
   if (profiled) {
     warn_ignored_when_profiled(options_);
+    // The profile's lease is the one peers use to drop this participant: the
+    // liveliness of state topics follows it too (qos.h).
+    const Duration_t profile_lease = qos.wire_protocol().builtin.discovery_config.leaseDuration;
+    if (profile_lease != eprosima::fastrtps::c_TimeInfinite) {
+      options_.lease = std::chrono::milliseconds(
+          static_cast<int64_t>(profile_lease.seconds) * 1000 + profile_lease.nanosec / 1000000);
+    }
   } else {
     apply_builtin_settings(options_, qos);
   }

@@ -20,7 +20,7 @@ Duration_t to_duration(std::chrono::milliseconds ms) { return Duration_t(static_
 constexpr int32_t kMaxInstances = 2000;
 
 template <typename Qos>
-void apply_common(const QosOptions& options, Qos& qos) {
+void apply_common(const QosOptions& options, Qos& qos, std::chrono::milliseconds lease) {
   const bool reliable = options.profile != Profile::kStream;
   qos.reliability().kind = reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
   const bool transient = options.profile == Profile::kState || options.profile == Profile::kHistory;
@@ -32,25 +32,25 @@ void apply_common(const QosOptions& options, Qos& qos) {
   qos.resource_limits().max_samples_per_instance = depth;
   qos.resource_limits().max_samples = kMaxInstances * depth;
   qos.resource_limits().allocated_samples = std::min(depth, 64);
-  if (options.liveliness_lease.count() > 0) {
+  if (options.liveliness && lease.count() > 0) {
     qos.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
-    qos.liveliness().lease_duration = to_duration(options.liveliness_lease);
-    qos.liveliness().announcement_period = to_duration(options.liveliness_lease / 4);
+    qos.liveliness().lease_duration = to_duration(lease);
+    qos.liveliness().announcement_period = to_duration(lease / 4);
   }
 }
 
 }  // namespace
 
-void apply(const QosOptions& options, fdds::DataWriterQos& qos) {
-  apply_common(options, qos);
+void apply(const QosOptions& options, fdds::DataWriterQos& qos, std::chrono::milliseconds lease) {
+  apply_common(options, qos, lease);
   // The 3 s default heartbeat makes a lost sample or a late joiner wait seconds.
   qos.reliable_writer_qos().times.heartbeatPeriod = Duration_t(0, 100000000);
   qos.reliable_writer_qos().times.nackResponseDelay = Duration_t(0, 5000000);
   qos.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
 }
 
-void apply(const QosOptions& options, fdds::DataReaderQos& qos) {
-  apply_common(options, qos);
+void apply(const QosOptions& options, fdds::DataReaderQos& qos, std::chrono::milliseconds lease) {
+  apply_common(options, qos, lease);
   qos.reliable_reader_qos().times.heartbeatResponseDelay = Duration_t(0, 5000000);
 }
 

@@ -14,6 +14,7 @@ ReaderLoop::ReaderLoop(fdds::DataReader& reader, std::function<void()> drain)
   condition.set_enabled_statuses(fdds::StatusMask::data_available());
   waitset_.attach_condition(condition);
   waitset_.attach_condition(stop_);
+  waitset_.attach_condition(wake_);
   thread_ = std::thread([this] { run(); });
 }
 
@@ -21,6 +22,7 @@ ReaderLoop::~ReaderLoop() {
   stopping_ = true;
   stop_.set_trigger_value(true);
   if (thread_.joinable()) thread_.join();
+  waitset_.detach_condition(wake_);
   waitset_.detach_condition(stop_);
   waitset_.detach_condition(reader_.get_statuscondition());
 }
@@ -33,6 +35,7 @@ void ReaderLoop::run() {
     // A bounded wait so a lost trigger can never hang shutdown.
     waitset_.wait(active, eprosima::fastrtps::Duration_t(0, 200000000));
     if (stopping_) break;
+    wake_.set_trigger_value(false);
     drain_();
   }
 }

@@ -138,6 +138,9 @@ json plan_world(World world, PlanStats* stats) {
       gw.text = g.text;
       gw.existing = true;
       std::string assignee = g.assignees.size() == 1 ? g.assignees[0] : "";
+      // A goal allocated to a robot that is now lost or offline may go to
+      // another one; only a robot named in the goal's text still binds it.
+      if (const RobotInfo* r = world.robot(assignee); r != nullptr && !r->available) assignee.clear();
       auto parsed = parse_command(g.text, lex, assignee);
       add_parsed(std::move(gw), parsed);
     }

@@ -25,13 +25,20 @@ TaskManager::TaskManager(dds::Participant& participant, const scenario::Scenario
     for (const auto& robot : scenario_.robots) robots.push_back(robot.name);
     identities_ = RobotIdentities::load(participant.options().security_dir, robots);
   }
-  robot_reader_ = std::make_unique<IdentifiedReader<RobotState>>(
+  robot_reader_ = std::make_unique<dds::Reader<RobotState>>(
       participant, topics::kRobotState,
       [this](const RobotState& s, const GuidPrefixBytes& writer) {
-        if (speaks_for(writer, s.robot(), "robot_state")) enqueue(s);
+        if (!speaks_for(writer, s.robot(), "robot_state")) return;
+        if (gone_robots_.erase(s.robot()) > 0) spdlog::info("robot {} is back on comuros/robot_state", s.robot());
+        enqueue(s);
       },
-      [this](const RobotState& key, dds::InstanceGone) { enqueue(RobotGone{key.robot()}); });
-  status_reader_ = std::make_unique<IdentifiedReader<TaskStatus>>(
+      [this](const RobotState& key, dds::InstanceGone why) {
+        spdlog::info("robot {}: {} on comuros/robot_state", key.robot(),
+                     why == dds::InstanceGone::kDisposed ? "disposed" : "no alive writer left (liveliness or lease)");
+        gone_robots_.insert(key.robot());
+        enqueue(RobotGone{key.robot()});
+      });
+  status_reader_ = std::make_unique<dds::Reader<TaskStatus>>(
       participant, topics::kTaskStatus, [this](const TaskStatus& s, const GuidPrefixBytes& writer) {
         if (speaks_for(writer, s.robot(), "task_status")) enqueue(s);
       });

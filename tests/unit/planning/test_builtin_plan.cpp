@@ -304,6 +304,24 @@ TEST(BuiltinPlan, UnavailableRobotGetsNothing) {
   EXPECT_EQ(plan["goals"][0]["reason"], "waffle is not available");
 }
 
+TEST(BuiltinPlan, GoalOfALostRobotGoesToAnotherUnlessTheTextNamesIt) {
+  json ctx = fixture("hardware_experiment_world.json");
+  ctx["robots"][1]["state"]["available"] = false;  // waffle lost mid-goal
+  ctx["events"] = json::array({{{"id", "lost1"}, {"source", "task_manager"}, {"text", "robot waffle is lost"}, {"observation", nullptr}}});
+  ctx["goals"] = json::array({{{"id", "g1"}, {"text", "go to the bottle"}, {"assignees", {"waffle"}}, {"status", "IN_PROGRESS"}}});
+  ctx["steps"] = json::array({{{"id", "s1"}, {"goal", "g1"}, {"assignees", {"waffle"}}, {"task", "go to bottle"}, {"status", "FAILED"}}});
+  json plan = plan_or_die(ctx);
+  EXPECT_NE(goal_of(plan, "g1")["classification"], "infeasible") << plan.dump(2);
+  ASSERT_EQ(plan["steps"].size(), 1u) << plan.dump(2);
+  EXPECT_NE(plan["steps"][0]["assignees"], json::array({"waffle"})) << plan.dump(2);
+  EXPECT_NE(plan["steps"][0]["task"].get<std::string>().find("go to bottle"), std::string::npos) << plan.dump(2);
+
+  ctx["goals"][0]["text"] = "waffle go to the bottle";  // the user asked for waffle itself
+  plan = plan_or_die(ctx);
+  EXPECT_EQ(goal_of(plan, "g1")["classification"], "infeasible") << plan.dump(2);
+  EXPECT_EQ(goal_of(plan, "g1")["reason"], "waffle is not available");
+}
+
 TEST(BuiltinPlan, NoSubstringMatchingOfRobotNames) {
   json ctx = fixture("drones_context.json");
   ctx["command"] = "drone_with_arm go to the dock";

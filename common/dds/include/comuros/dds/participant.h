@@ -29,6 +29,9 @@ struct ParticipantOptions {
   // Off by default: a peer killed mid-write can leave Fast DDS 2.9's shared
   // memory ports unusable for the others (docs/dds.md); UDP loopback is enough here.
   bool shared_memory = false;
+  // How long peers wait before dropping this participant; also the
+  // liveliness lease of state topics (qos.h). With a profiles file,
+  // Participant replaces it by the profile's leaseDuration.
   std::chrono::milliseconds lease{2000};
   std::chrono::milliseconds announcement{500};
   // DDS-Security (docs/security.md): "" = off. When set, the participant

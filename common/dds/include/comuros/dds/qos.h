@@ -22,17 +22,23 @@ enum class Profile {
 struct QosOptions {
   Profile profile = Profile::kCommand;
   int32_t depth = 64;
-  // Non-zero: writers assert liveliness automatically and readers are told
-  // (instance NOT_ALIVE) when a writer has been silent this long.
-  std::chrono::milliseconds liveliness_lease{0};
+  // Writers assert liveliness automatically and readers are told (Reader's
+  // gone callback) when a writer has been silent for the participant's lease
+  // (COMUROS_LEASE_MS or the profile's leaseDuration): one setting decides how
+  // soon a dead or cut-off process is noticed, whichever way it is noticed.
+  bool liveliness = false;
 
-  static QosOptions command(int32_t depth = 64) { return {Profile::kCommand, depth, {}}; }
-  static QosOptions state(std::chrono::milliseconds lease = {}) { return {Profile::kState, 1, lease}; }
-  static QosOptions history(int32_t depth) { return {Profile::kHistory, depth, {}}; }
-  static QosOptions stream() { return {Profile::kStream, 1, {}}; }
+  static QosOptions command(int32_t depth = 64) { return {Profile::kCommand, depth, false}; }
+  static QosOptions state(bool liveliness = false) { return {Profile::kState, 1, liveliness}; }
+  static QosOptions history(int32_t depth) { return {Profile::kHistory, depth, false}; }
+  static QosOptions stream() { return {Profile::kStream, 1, false}; }
 };
+inline constexpr bool kWithLiveliness = true;
 
-void apply(const QosOptions& options, eprosima::fastdds::dds::DataWriterQos& qos);
-void apply(const QosOptions& options, eprosima::fastdds::dds::DataReaderQos& qos);
+// `lease` is the participant's lease (Participant::options().lease). A writer
+// offers it and a reader requests it: processes must use the same lease, or
+// a writer with a longer one does not match (the reader warns).
+void apply(const QosOptions& options, eprosima::fastdds::dds::DataWriterQos& qos, std::chrono::milliseconds lease);
+void apply(const QosOptions& options, eprosima::fastdds::dds::DataReaderQos& qos, std::chrono::milliseconds lease);
 
 }  // namespace comuros::dds

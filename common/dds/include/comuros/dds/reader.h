@@ -1,12 +1,19 @@
 // Typed reader: delivers every valid sample to a callback on its own thread,
-// and tells an optional second callback when an instance is gone (disposed,
-// or its writer lost liveliness).
+// and tells an optional second callback when an instance is gone: disposed or
+// unregistered on the wire, or every writer of it lost liveliness or was
+// unmatched (participant lease). Fast DDS 2.9.1 does not deliver a sample for
+// the latter (instance_writers.h), so the reader works it out itself.
 #pragma once
 
+#include <array>
 #include <functional>
+#include <map>
 #include <memory>
+#include <mutex>
+#include <set>
 #include <string>
 
+#include <fastdds/dds/core/status/StatusMask.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
@@ -14,7 +21,9 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include "comuros/dds/instance_writers.h"
 #include "comuros/dds/participant.h"
+#include "comuros/dds/reader_events.h"
 #include "comuros/dds/reader_loop.h"
 #include "comuros/dds/topic.h"
 #include "comuros/errors.h"
@@ -23,25 +32,29 @@ namespace comuros::dds {
 
 enum class InstanceGone { kDisposed, kNoWriters };
 
+// The first 12 bytes of the writer's GUID: its participant. With DDS-Security
+// they are derived from the participant's authenticated certificate subject.
+using WriterPrefix = std::array<uint8_t, 12>;
+
 template <typename T>
 class Reader {
  public:
   using SampleCallback = std::function<void(const T&)>;
-  // The sample holds only the key fields of the instance that is gone.
+  using IdentifiedSampleCallback = std::function<void(const T&, const WriterPrefix& writer)>;
+  // The sample holds (at least) the key fields of the instance that is gone.
   using GoneCallback = std::function<void(const T& key, InstanceGone why)>;
 
   Reader(Participant& participant, const TopicDef<T>& topic, SampleCallback on_sample, GoneCallback on_gone = {})
-      : participant_(participant), on_sample_(std::move(on_sample)), on_gone_(std::move(on_gone)) {
-    eprosima::fastdds::dds::TypeSupport type(new typename TypeSupportFor<T>::type());
-    auto& dds_topic = participant.topic(topic.name, type);
-    eprosima::fastdds::dds::DataReaderQos qos = participant.subscriber().get_default_datareader_qos();
-    apply(topic.qos, qos);
-    reader_ = participant.subscriber().create_datareader(&dds_topic, qos);
-    if (reader_ == nullptr) throw DdsError(std::string("cannot create a reader for topic ") + topic.name);
-    loop_ = std::make_unique<ReaderLoop>(*reader_, [this] { drain(); });
-  }
+      : Reader(participant, topic, std::move(on_sample), IdentifiedSampleCallback(), std::move(on_gone)) {}
+  // The callback also gets the writer's participant (for identity checks).
+  Reader(Participant& participant, const TopicDef<T>& topic, IdentifiedSampleCallback on_sample,
+         GoneCallback on_gone = {})
+      : Reader(participant, topic, SampleCallback(), std::move(on_sample), std::move(on_gone)) {}
   ~Reader() {
-    loop_.reset();  // join before the reader goes away
+    {
+      std::lock_guard<std::mutex> lock(loop_mutex_);
+      loop_.reset();  // join before the reader goes away
+    }
     participant_.subscriber().delete_datareader(reader_);
   }
   Reader(const Reader&) = delete;
@@ -54,13 +67,79 @@ class Reader {
   }
 
  private:
+  Reader(Participant& participant, const TopicDef<T>& topic, SampleCallback on_plain, IdentifiedSampleCallback on_identified,
+         GoneCallback on_gone)
+      : participant_(participant),
+        on_plain_sample_(std::move(on_plain)),
+        on_identified_sample_(std::move(on_identified)),
+        on_gone_(std::move(on_gone)),
+        events_(topic.name, [this] { wake(); }) {
+    eprosima::fastdds::dds::TypeSupport type(new typename TypeSupportFor<T>::type());
+    auto& dds_topic = participant.topic(topic.name, type);
+    eprosima::fastdds::dds::DataReaderQos qos = participant.subscriber().get_default_datareader_qos();
+    apply(topic.qos, qos, participant.options().lease);
+    namespace status = eprosima::fastdds::dds;
+    reader_ = participant.subscriber().create_datareader(
+        &dds_topic, qos, &events_,
+        status::StatusMask::liveliness_changed() << status::StatusMask::subscription_matched()
+                                                 << status::StatusMask::requested_incompatible_qos());
+    if (reader_ == nullptr) throw DdsError(std::string("cannot create a reader for topic ") + topic.name);
+    std::lock_guard<std::mutex> lock(loop_mutex_);
+    loop_ = std::make_unique<ReaderLoop>(*reader_, [this] { drain(); });
+  }
+  // Called by the listener on a Fast DDS thread: only wakes the loop.
+  void wake() {
+    std::lock_guard<std::mutex> lock(loop_mutex_);
+    if (loop_) loop_->wake();
+  }
+
+  // Lost writers: their instances may be gone. Back: they count again.
+  void handle_writer_events() {
+    for (const ReaderEvents::WriterEvent& event : events_.take_events()) {
+      if (event.alive) {
+        dead_writers_.erase(event.writer);
+        continue;
+      }
+      dead_writers_.insert(event.writer);
+      for (const HandleBytes& instance : writers_.writer_lost(event.writer)) {
+        const auto last = last_of_.find(instance);
+        if (last == last_of_.end()) continue;
+        const T key = last->second;
+        last_of_.erase(last);
+        if (on_gone_) on_gone_(key, InstanceGone::kNoWriters);
+      }
+    }
+  }
+
   void drain() {
+    handle_writer_events();
     T sample;
     eprosima::fastdds::dds::SampleInfo info;
     while (reader_->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+      const HandleBytes instance = handle_bytes(info.instance_handle);
       if (info.valid_data) {
-        if (on_sample_) on_sample_(sample);
+        const HandleBytes writer = handle_bytes(info.publication_handle);
+        if (!dead_writers_.empty() && dead_writers_.count(writer) > 0) {
+          handle_writer_events();  // it may have come back just before this sample
+          // Fast DDS 2.9 hands over samples it held back (waiting for a lost
+          // earlier one) when it drops their writer: old news from a writer
+          // already reported gone, which must not bring it back.
+          if (dead_writers_.count(writer) > 0) continue;
+        }
+        if (on_gone_) {
+          writers_.wrote(instance, writer);
+          last_of_[instance] = sample;
+        }
+        if (on_plain_sample_) on_plain_sample_(sample);
+        if (on_identified_sample_) {
+          WriterPrefix participant{};
+          const auto& prefix = info.sample_identity.writer_guid().guidPrefix.value;
+          std::copy(std::begin(prefix), std::end(prefix), participant.begin());
+          on_identified_sample_(sample, participant);
+        }
       } else if (on_gone_) {
+        writers_.forget(instance);
+        last_of_.erase(instance);
         T key;
         if (reader_->get_key_value(&key, info.instance_handle) == ReturnCode_t::RETCODE_OK) {
           on_gone_(key, info.instance_state == eprosima::fastdds::dds::NOT_ALIVE_DISPOSED_INSTANCE_STATE
@@ -72,9 +151,16 @@ class Reader {
   }
 
   Participant& participant_;
-  SampleCallback on_sample_;
+  SampleCallback on_plain_sample_;
+  IdentifiedSampleCallback on_identified_sample_;
   GoneCallback on_gone_;
+  // Only touched on the loop's thread.
+  InstanceWriters writers_;
+  std::map<HandleBytes, T> last_of_;  // instance -> its last sample (for on_gone_'s key)
+  std::set<HandleBytes> dead_writers_;  // lost and not back yet
+  ReaderEvents events_;               // outlives reader_ (deleted in the destructor)
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+  std::mutex loop_mutex_;
   std::unique_ptr<ReaderLoop> loop_;
 };
 

@@ -20,6 +20,8 @@ class ReaderLoop {
   // `drain` is called on the loop's thread whenever data or instance changes are available.
   ReaderLoop(eprosima::fastdds::dds::DataReader& reader, std::function<void()> drain);
   ~ReaderLoop();  // stops and joins
+  // Drain now rather than at the next poll (any thread).
+  void wake() { wake_.set_trigger_value(true); }
   ReaderLoop(const ReaderLoop&) = delete;
   ReaderLoop& operator=(const ReaderLoop&) = delete;
 
@@ -30,6 +32,7 @@ class ReaderLoop {
   std::function<void()> drain_;
   eprosima::fastdds::dds::WaitSet waitset_;
   eprosima::fastdds::dds::GuardCondition stop_;
+  eprosima::fastdds::dds::GuardCondition wake_;
   std::atomic<bool> stopping_{false};
   std::thread thread_;
 };

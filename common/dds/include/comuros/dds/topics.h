@@ -20,9 +20,10 @@ inline const TopicDef<Plan> kPlan{"comuros/plan", QosOptions::state()};
 inline const TopicDef<TaskAssignment> kTaskAssignment{"comuros/task_assignment", QosOptions::command(64)};
 inline const TopicDef<TaskStatus> kTaskStatus{"comuros/task_status", QosOptions::state()};
 
-// Robots and services; liveliness tells who is gone.
-inline const TopicDef<RobotState> kRobotState{"comuros/robot_state", QosOptions::state(3000ms)};
-inline const TopicDef<ServiceStatus> kServiceStatus{"comuros/services", QosOptions::state(3000ms)};
+// Robots and services. Who is gone: a Reader's gone callback, when the
+// writer's participant is dropped after its lease (COMUROS_LEASE_MS).
+inline const TopicDef<RobotState> kRobotState{"comuros/robot_state", QosOptions::state()};
+inline const TopicDef<ServiceStatus> kServiceStatus{"comuros/services", QosOptions::state()};
 
 // Events.
 inline const TopicDef<RawEvent> kRawEvent{"comuros/event/raw", QosOptions::command(256)};
@@ -37,7 +38,7 @@ inline const TopicDef<DriverGoal> kDriverGoal{"comuros/driver/goal", QosOptions:
 inline const TopicDef<DriverFeedback> kDriverFeedback{"comuros/driver/feedback", QosOptions::command(16)};
 inline const TopicDef<DriverResult> kDriverResult{"comuros/driver/result", QosOptions::command(64)};
 inline const TopicDef<DriverCancel> kDriverCancel{"comuros/driver/cancel", QosOptions::command(64)};
-inline const TopicDef<DriverState> kDriverState{"comuros/driver/state", QosOptions::state(3000ms)};
+inline const TopicDef<DriverState> kDriverState{"comuros/driver/state", QosOptions::state()};
 
 // World simulation.
 inline const TopicDef<WorldState> kWorldState{"comuros/world/state", QosOptions::state()};

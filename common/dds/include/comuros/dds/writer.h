@@ -26,7 +26,7 @@ class Writer {
     eprosima::fastdds::dds::TypeSupport type(new typename TypeSupportFor<T>::type());
     auto& dds_topic = participant.topic(topic.name, type);
     eprosima::fastdds::dds::DataWriterQos qos = participant.publisher().get_default_datawriter_qos();
-    apply(topic.qos, qos);
+    apply(topic.qos, qos, participant.options().lease);
     writer_ = participant.publisher().create_datawriter(&dds_topic, qos);
     if (writer_ == nullptr) throw DdsError("cannot create a writer for topic " + topic_name_);
   }

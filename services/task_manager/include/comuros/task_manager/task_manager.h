@@ -78,8 +78,9 @@ class TaskManager final : private BrainPorts {
   std::unique_ptr<dds::Reader<ChatMessage>> chat_reader_;
   std::set<std::string> impostor_warned_;  // guarded by queue_mutex_
   RobotIdentities identities_;  // who may speak for which robot (security on)
-  std::unique_ptr<IdentifiedReader<RobotState>> robot_reader_;
-  std::unique_ptr<IdentifiedReader<TaskStatus>> status_reader_;
+  std::set<std::string> gone_robots_;  // robot_reader_'s thread only: for the "back" log line
+  std::unique_ptr<dds::Reader<RobotState>> robot_reader_;
+  std::unique_ptr<dds::Reader<TaskStatus>> status_reader_;
   std::unique_ptr<dds::Reader<ClassifiedEvent>> event_reader_;
   std::unique_ptr<dds::Reader<UserCommand>> command_reader_;
 };

@@ -1,0 +1,50 @@
+#include "comuros/dds/reader_events.h"
+
+#include <algorithm>
+
+#include <spdlog/spdlog.h>
+
+namespace comuros::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+
+HandleBytes handle_bytes(const eprosima::fastrtps::rtps::InstanceHandle_t& handle) {
+  HandleBytes bytes{};
+  for (size_t i = 0; i < bytes.size(); ++i) bytes[i] = handle.value[i];
+  return bytes;
+}
+
+std::vector<ReaderEvents::WriterEvent> ReaderEvents::take_events() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<WriterEvent> out;
+  out.swap(events_);
+  return out;
+}
+
+void ReaderEvents::push(const eprosima::fastrtps::rtps::InstanceHandle_t& writer, bool alive) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    events_.push_back({handle_bytes(writer), alive});
+  }
+  wake_();
+}
+
+// Each call reports one writer's change (the counts are reset by the call).
+void ReaderEvents::on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& status) {
+  if (status.not_alive_count_change > 0) push(status.last_publication_handle, false);
+  if (status.alive_count_change > 0) push(status.last_publication_handle, true);
+}
+
+void ReaderEvents::on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& status) {
+  if (status.current_count_change < 0) push(status.last_publication_handle, false);
+  if (status.current_count_change > 0) push(status.last_publication_handle, true);
+}
+
+void ReaderEvents::on_requested_incompatible_qos(fdds::DataReader*, const fdds::RequestedIncompatibleQosStatus& status) {
+  // Silent in Fast DDS otherwise: the writer just never matches.
+  spdlog::warn("{}: a writer offers QoS this reader cannot accept (policy id {}); liveliness leases come from "
+               "COMUROS_LEASE_MS (or the profile's leaseDuration), which must be the same in every process",
+               topic_, static_cast<int>(status.last_policy_id));
+}
+
+}  // namespace comuros::dds
