@@ -397,7 +397,7 @@ void Brain::on_robot_state(const RobotState& state) {
 
 void Brain::on_robot_gone(const std::string& robot) {
   belief_.on_robot_gone(robot);
-  robot_lost(robot, "is lost (no liveliness on comuros/robot_state)");
+  robot_lost(robot, "is lost (its agent dropped off DDS: no writer of comuros/robot_state left after the lease)");
 }
 
 void Brain::robot_lost(const std::string& robot, const std::string& why) {

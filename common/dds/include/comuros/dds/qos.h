@@ -26,6 +26,9 @@ struct QosOptions {
   // gone callback) when a writer has been silent for the participant's lease
   // (COMUROS_LEASE_MS or the profile's leaseDuration): one setting decides how
   // soon a dead or cut-off process is noticed, whichever way it is noticed.
+  // No topic of topics.h uses it (docs/dds.md, "Gone instances": the lease
+  // alone tells, and Fast DDS 2.9.1's writer liveliness flapped after a
+  // rediscovery across network namespaces).
   bool liveliness = false;
 
   static QosOptions command(int32_t depth = 64) { return {Profile::kCommand, depth, false}; }
