@@ -35,7 +35,7 @@ add_executable(test_multihost test_multihost.cpp)
 target_link_libraries(test_multihost PRIVATE comuros_testing comuros_process GTest::gtest_main)
 target_compile_definitions(test_multihost PRIVATE COMUROS_BIN_DIR="${CMAKE_BINARY_DIR}/bin" COMUROS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 comuros_target_defaults(test_multihost)
-gtest_discover_tests(test_multihost DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300 LABELS integration RUN_SERIAL TRUE)
+gtest_discover_tests(test_multihost DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 150 LABELS integration RUN_SERIAL TRUE SKIP_REGULAR_EXPRESSION "SKIPPED:")
 # comuros launch on deploy/compose.yaml: the mission, restarts, clean stops.
 add_executable(test_launch test_launch.cpp)
 target_link_libraries(test_launch PRIVATE comuros_testing comuros_process nlohmann_json::nlohmann_json GTest::gtest_main)
