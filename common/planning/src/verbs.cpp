@@ -43,10 +43,13 @@ const char* verb_text(Verb verb) {
     case Verb::kPick: return "pick";
     case Verb::kTake: return "take";
     case Verb::kPlace: return "place";
+    case Verb::kPush: return "push";
     case Verb::kSit: return "sit";
     case Verb::kStand: return "stand";
     case Verb::kFind: return "find";
     case Verb::kStop: return "stop";
+    case Verb::kGive: return "give";
+    case Verb::kSearch: return "search";
   }
   return "?";
 }
@@ -59,7 +62,12 @@ std::string render(const Clause& c) {
     case Verb::kPick: return s + "pick " + c.object;
     case Verb::kTake: return s + "take " + c.object + " from " + c.target;
     case Verb::kPlace: return s + "place " + c.object + " on " + c.target;
+    case Verb::kPush: return s + "push " + c.object + " into " + c.target;
     case Verb::kFind: return s + "find " + c.object;
+    case Verb::kGive:
+      return s + "give " + (c.each_kind.empty() ? c.object : c.object_words) + " to " +
+             (c.each_kind.empty() ? c.target : "each " + c.each_kind);
+    case Verb::kSearch: return s + "search " + c.target;
     case Verb::kSit:
     case Verb::kStand:
     case Verb::kStop: return s + verb_text(c.verb);
@@ -79,7 +87,8 @@ std::optional<std::vector<Atom>> clause_goal(const Clause& c, const std::string&
     case Verb::kTake:
       if (r.empty()) return std::nullopt;
       return std::vector<Atom>{{"holding", {r, c.object}}};
-    case Verb::kPlace: return std::vector<Atom>{{"on", {c.object, c.target}}};
+    case Verb::kPlace:
+    case Verb::kPush: return std::vector<Atom>{{"on", {c.object, c.target}}};
     case Verb::kSit:
       if (r.empty()) return std::nullopt;
       return std::vector<Atom>{{"sitting", {r}}};
@@ -89,6 +98,12 @@ std::optional<std::vector<Atom>> clause_goal(const Clause& c, const std::string&
     case Verb::kFind:
       if (r.empty()) return std::nullopt;
       return std::vector<Atom>{{"seen", {r, c.object}}};
+    case Verb::kGive:
+      if (!c.each_kind.empty()) return std::vector<Atom>{};  // a standing order: its instances are the goals
+      return std::vector<Atom>{{"at", {c.object, c.target}}, {"on_floor", {c.object}}};
+    case Verb::kSearch:
+      if (r.empty()) return std::nullopt;
+      return std::vector<Atom>{{"searched", {r, c.target}}};
     case Verb::kStop: return std::vector<Atom>{};
   }
   return std::nullopt;
@@ -100,10 +115,13 @@ std::vector<Atom> clause_effects(const Clause& c, const std::string& r) {
     case Verb::kCarry: return {{"at", {c.object, c.target}}, {"at", {r, c.target}}};
     case Verb::kPick:
     case Verb::kTake: return {{"holding", {r, c.object}}};
-    case Verb::kPlace: return {{"on", {c.object, c.target}}};
+    case Verb::kPlace:
+    case Verb::kPush: return {{"on", {c.object, c.target}}};
     case Verb::kSit: return {{"sitting", {r}}};
     case Verb::kStand: return {{"standing", {r}}};
     case Verb::kFind: return {{"seen", {r, c.object}}};
+    case Verb::kGive: return {{"at", {c.object, c.target}}, {"on_floor", {c.object}}};
+    case Verb::kSearch: return {{"searched", {r, c.target}}};
     case Verb::kStop: return {};
   }
   return {};
@@ -114,8 +132,11 @@ std::optional<Clause> clause_of_call(const PrimitiveSchema& prim, const std::str
   std::vector<Atom> adds = ground_adds(prim, robot, values);
   std::vector<std::string> choices = values;
   choices.push_back("");
-  // Most specific verbs first: carry_to also moves the robot, but it is a carry.
-  for (Verb v : {Verb::kCarry, Verb::kPlace, Verb::kTake, Verb::kPick, Verb::kFind, Verb::kSit, Verb::kStand, Verb::kGo}) {
+  // Most specific verbs first: carry_to also moves the robot, but it is a carry;
+  // a drop-off also moves the object, but it is left there (a give).
+  for (Verb v : {Verb::kGive, Verb::kCarry, Verb::kPush, Verb::kPlace, Verb::kTake, Verb::kPick, Verb::kFind,
+                 Verb::kSearch, Verb::kSit, Verb::kStand, Verb::kGo}) {
+    if ((v == Verb::kPush) != (prim.verb == "push")) continue;  // a push is only what says so
     for (const auto& object : choices) {
       for (const auto& target : choices) {
         Clause c;
@@ -123,8 +144,10 @@ std::optional<Clause> clause_of_call(const PrimitiveSchema& prim, const std::str
         c.robot = robot;
         c.object = object;
         c.target = target;
-        bool needs_object = v == Verb::kCarry || v == Verb::kPlace || v == Verb::kPick || v == Verb::kTake || v == Verb::kFind;
-        bool needs_target = v == Verb::kCarry || v == Verb::kPlace || v == Verb::kGo || v == Verb::kTake;
+        bool needs_object = v == Verb::kCarry || v == Verb::kPlace || v == Verb::kPush || v == Verb::kPick ||
+                            v == Verb::kTake || v == Verb::kFind || v == Verb::kGive;
+        bool needs_target = v == Verb::kCarry || v == Verb::kPlace || v == Verb::kPush || v == Verb::kGo ||
+                            v == Verb::kTake || v == Verb::kGive || v == Verb::kSearch;
         if (needs_object == object.empty() || needs_target == target.empty()) continue;
         if (v == Verb::kTake && (target == object || prim.args.size() < 2)) continue;  // "from" is an argument of its own
         if (contains_all(adds, clause_effects(c, robot))) return c;
@@ -144,6 +167,7 @@ std::optional<Call> call_for_clause(const Clause& clause, const std::string& rob
   std::optional<Call> best;
   std::size_t best_adds = 0;
   for (const auto& prim : primitives) {
+    if ((clause.verb == Verb::kPush) != (prim.verb == "push")) continue;
     std::vector<std::vector<std::string>> all;
     std::vector<std::string> cur;
     assignments(prim.args.size(), choices, cur, all);

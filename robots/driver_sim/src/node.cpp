@@ -43,6 +43,37 @@ const scenario::RobotSpec& robot_spec(const scenario::Scenario& scenario, const 
   return *spec;
 }
 
+class DdsFormationPort : public FormationPort {
+ public:
+  explicit DdsFormationPort(dds::Participant& participant)
+      : writer_(participant, topics::kFormationState),
+        reader_(participant, topics::kFormationState, [this](const FormationState& state) { update(state); }) {}
+  void publish(const FormationState& state) override {
+    if (Status s = writer_.write(state); !s) spdlog::warn("{}", s.error().message);
+  }
+
+ private:
+  dds::Writer<FormationState> writer_;
+  dds::Reader<FormationState> reader_;
+};
+
+// The vision route of the LLM gateway (comuros/llm/request -> reply).
+class DdsVisionPort : public VisionPort {
+ public:
+  DdsVisionPort(dds::Participant& participant, const std::string& robot)
+      : requester_(participant, topics::kLlmRequest, topics::kLlmReply, "driver-vision/" + robot) {}
+  Expected<VisionVerdict> ask(const std::string& question, const cv::Mat& frame) override {
+    auto request = make_vision_request(question, frame);
+    if (!request) return request.error();
+    auto reply = requester_.call(*request, 90s);
+    if (!reply) return make_error(reply.error().code, "the LLM gateway did not answer: " + reply.error().message);
+    return read_vision_reply(*reply);
+  }
+
+ private:
+  dds::Requester<LlmRequest, LlmReply> requester_;
+};
+
 }  // namespace
 
 struct DriverNode::Impl {
@@ -51,6 +82,7 @@ struct DriverNode::Impl {
   Impl(dds::Participant& participant, const scenario::Scenario& scenario, const std::string& robot_name,
        NodeOptions options)
       : robot(robot_spec(scenario, robot_name).name),
+        team(scenario.team_of(robot) != nullptr ? scenario.team_of(robot)->name : ""),
         port(participant, robot),
         feedback_writer(participant, topics::kDriverFeedback),
         state_writer(participant, topics::kDriverState),
@@ -63,6 +95,20 @@ struct DriverNode::Impl {
                                         })) {
     const scenario::RobotSpec& spec = robot_spec(scenario, robot);
     const bool camera = options.perception && options.perception->config.mode == perception::Mode::kCamera;
+    if (!team.empty()) {
+      formation_port = std::make_unique<DdsFormationPort>(participant);
+      driver->attach_formation(*formation_port);
+    }
+    if (camera) driver->attach_camera(perception::Observer(options.perception->scene, options.perception->config, robot));
+    if (camera && options.perception->config.vlm_check) {
+      vision_port = std::make_unique<DdsVisionPort>(participant, robot);
+      driver->attach_vision(*vision_port);
+      spdlog::info("{}: camera checks also ask the gateway's vision route", robot);
+    }
+    driver->set_event_sink([this](const RawEvent& event) {
+      spdlog::info("{}: event {}", robot, event.text());
+      if (Status s = event_writer.write(event); !s) spdlog::warn("{}", s.error().message);
+    });
     if (spec.watch && camera) {
       std::optional<perception::FrameWriter> frames;
       if (!options.frames_dir.empty()) {
@@ -72,6 +118,10 @@ struct DriverNode::Impl {
       }
       camera_watcher.emplace(robot, perception::Observer(options.perception->scene, options.perception->config, robot),
                              std::move(frames));
+      std::set<std::string> unknown;
+      for (const scenario::ObjectSpec& object : scenario.objects)
+        if (!object.known) unknown.insert(object.name);
+      camera_watcher->look_out_for(std::move(unknown));
       spdlog::info("{}: camera perception ({} view, {:.1f} m)", robot,
                    perception::to_string(options.perception->config.camera.view),
                    options.perception->config.camera.range_m);
@@ -123,15 +173,41 @@ struct DriverNode::Impl {
     world_seen.notify_all();
   }
 
+  // Same pose, descriptors, load and battery (the stamp aside).
+  static bool same_state(const DriverState& a, const DriverState& b) {
+    bool same = a.pose().x() == b.pose().x() && a.pose().y() == b.pose().y() && a.pose().theta() == b.pose().theta() &&
+                a.carrying() == b.carrying() && a.holding() == b.holding() && a.battery() == b.battery() &&
+                a.descriptors().size() == b.descriptors().size();
+    for (std::size_t i = 0; same && i < a.descriptors().size(); ++i) {
+      same = a.descriptors()[i].key() == b.descriptors()[i].key() && a.descriptors()[i].value() == b.descriptors()[i].value();
+    }
+    return same;
+  }
+
+  // Checked every 100 ms, written when it changed (or 1 s after the last
+  // write): an idle robot costs its readers nothing. Every agent reads every
+  // driver's state, so with N robots an unchanged state written at 10 Hz made
+  // 10 N^2 deliveries a second for nothing. The topic is transient-local, so
+  // late joiners still get the latest; liveliness is DDS's (automatic).
   void publish_states() {
+    std::optional<DriverState> last;
+    auto last_write = std::chrono::steady_clock::time_point{};
     std::unique_lock<std::mutex> lock(mutex);
     while (!stopping) {
       const double level = battery_level;
       lock.unlock();
       if (auto world = port.latest()) {
         const auto& caps = driver->capabilities();
-        if (auto state = make_driver_state(*world, robot, caps.has_posture, caps.has_arm, level)) {
-          if (Status s = state_writer.write(*state); !s) spdlog::warn("{}", s.error().message);
+        if (auto state = make_driver_state(*world, robot, caps.has_posture, caps.has_arm, level, team)) {
+          const auto now = std::chrono::steady_clock::now();
+          if (!last || !same_state(*last, *state) || now - last_write >= 1s) {
+            if (Status s = state_writer.write(*state); !s) {
+              spdlog::warn("{}", s.error().message);
+            } else {
+              last = *state;
+              last_write = now;
+            }
+          }
         }
       }
       lock.lock();
@@ -156,10 +232,13 @@ struct DriverNode::Impl {
   }
 
   std::string robot;
+  std::string team;  // the formation team the robot belongs to, or ""
   DdsWorldPort port;
   dds::Writer<DriverFeedback> feedback_writer;
   dds::Writer<DriverState> state_writer;
   dds::Writer<RawEvent> event_writer;
+  std::unique_ptr<DdsFormationPort> formation_port;  // team members only; outlives the driver
+  std::unique_ptr<DdsVisionPort> vision_port;        // perception vlm_check only
   std::unique_ptr<Driver> driver;
   std::optional<FallWatcher> watcher;           // ground truth; reader thread only
   std::optional<CameraWatcher> camera_watcher;  // camera perception; reader thread only

@@ -115,6 +115,22 @@ std::vector<std::string> MissionObserver::failed_checks(const scenario::Scenario
              << (object ? object->support() : std::string("?")) << ")";
         failed.push_back(what.str());
       }
+    } else if (check.kind == "object_near") {
+      const EntityState* object = entity(check.object);
+      const EntityState* target = check.point ? nullptr : entity(check.entity);
+      const double x = check.point ? (*check.point)[0] : (target ? target->x() : 1e9);
+      const double y = check.point ? (*check.point)[1] : (target ? target->y() : 1e9);
+      const double distance = object ? std::hypot(object->x() - x, object->y() - y) : 1e9;
+      // Left there: on the floor, a place or in a container, not still on or in a robot.
+      const EntityState* support = object ? entity(object->support()) : nullptr;
+      const bool left = object != nullptr && object->support().rfind("held:", 0) != 0 &&
+                        (support == nullptr || support->kind() != "robot");
+      if (!left || distance > check.tolerance_m) {
+        what << check.object << " was not left at " << (check.point ? "the goal point" : check.entity) << " ("
+             << (object ? "on " + object->support() + ", " + std::to_string(distance) + " m away" : std::string("unknown"))
+             << "; tolerance " << check.tolerance_m << " m)";
+        failed.push_back(what.str());
+      }
     } else if (check.kind == "robot_near") {
       const EntityState* robot = entity(check.robot);
       double x = 0.0;

@@ -15,7 +15,11 @@
 #include <vector>
 
 #include "comuros/dds/types.h"
+#include "comuros/driver_sim/formation_port.h"
 #include "comuros/driver_sim/port.h"
+#include "comuros/driver_sim/vision_check.h"
+#include "comuros/formation/formation.h"
+#include "comuros/perception/observer.h"
 #include "comuros/scenario/scenario.h"
 
 namespace comuros::driver_sim {
@@ -38,6 +42,7 @@ struct Capabilities {
   double stand_time_s = 1.5;
   double pick_time_s = 2.0;
   double place_time_s = 2.0;
+  double search_lane_spacing_m = 1.5;   // drones: distance between the lanes of a search pattern
   std::vector<std::string> primitives;  // what this robot type offers
 
   static Capabilities from_spec(const scenario::RobotSpec& spec);
@@ -81,6 +86,16 @@ class Driver {
   bool shutdown(const std::string& reason, std::chrono::milliseconds timeout = std::chrono::seconds(5));
   std::string running_goal() const;
 
+  // Optional parts, attached before goals arrive. The formation channel lets the
+  // members of the robot's team agree on their motions; the camera checks where
+  // a pushed object landed; the event sink reports what the camera saw go wrong.
+  using EventSink = std::function<void(const RawEvent&)>;
+  void attach_formation(FormationPort& port);
+  void attach_camera(perception::Observer observer);
+  void set_event_sink(EventSink sink);
+  // A vision-language model the camera checks may also ask (perception vlm_check).
+  void attach_vision(VisionPort& port);
+
  private:
   struct Job {
     DriverGoal goal;
@@ -103,6 +118,8 @@ class Driver {
   DriverResult move(const Target& target, const std::string& verb);
   DriverResult posture(const std::string& posture);
   DriverResult carry(const std::string& object, const Target& target);
+  DriverResult drop_off(const std::string& object, const Target& target);
+  DriverResult search(const std::string& area);
   DriverResult find(const std::string& object);
   DriverResult pick(const std::string& object);
   DriverResult take(const std::string& object, const std::string& from);
@@ -114,6 +131,17 @@ class Driver {
   DriverResult push(const std::string& object, const Target& target);
   DriverResult take_slot(const std::string& leader, double dx, double dy);
   DriverResult follow(const std::string& leader, double dx, double dy, double seconds);
+  // formation_motion.cpp: the team's move (the leader drives, followers hold their slots),
+  // with `object` ("" for none) in the team's box; and an arm's push into a carried box.
+  DriverResult formation_move(const Target& target, const std::string& object, const std::string& goal_id);
+  DriverResult lead_formation(const Target& target, const std::string& object, const std::string& goal_id);
+  DriverResult follow_formation(const Target& target);
+  DriverResult push_into(const std::string& object, const std::string& into);
+  // Where `object` is as the camera sees it now (ground truth without a camera): support and position.
+  // `frame`: the camera's image it was judged from (empty without a camera).
+  std::optional<Observation> observe_object(const std::string& object, const std::string& near_container,
+                                            cv::Mat* frame = nullptr);
+  void publish_formation(const std::string& phase, const std::string& motion_id, double cx, double cy);
 
   // Where a target is now: its point, or the named entity's position (error text if unknown).
   Expected<std::pair<double, double>> locate(const Target& target) const;
@@ -138,6 +166,12 @@ class Driver {
   scenario::Scenario scenario_;
   std::string robot_;
   Capabilities caps_;
+  const scenario::TeamSpec* team_ = nullptr;      // into scenario_, or nullptr
+  std::optional<formation::Geometry> geometry_;
+  FormationPort* formation_ = nullptr;
+  std::optional<perception::Observer> camera_;
+  VisionPort* vision_ = nullptr;
+  EventSink events_;
   WorldPort& port_;
   FeedbackSink feedback_;
 
