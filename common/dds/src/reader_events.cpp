@@ -1,6 +1,7 @@
 #include "comuros/dds/reader_events.h"
 
 #include <algorithm>
+#include <chrono>
 
 #include <spdlog/spdlog.h>
 
@@ -24,7 +25,8 @@ std::vector<ReaderEvents::WriterEvent> ReaderEvents::take_events() {
 void ReaderEvents::push(const eprosima::fastrtps::rtps::InstanceHandle_t& writer, bool alive) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    events_.push_back({handle_bytes(writer), alive});
+    const auto now = std::chrono::system_clock::now().time_since_epoch();
+    events_.push_back({handle_bytes(writer), alive, std::chrono::duration_cast<std::chrono::nanoseconds>(now).count()});
   }
   wake_();
 }
@@ -35,9 +37,15 @@ void ReaderEvents::on_liveliness_changed(fdds::DataReader*, const fdds::Liveline
   if (status.alive_count_change > 0) push(status.last_publication_handle, true);
 }
 
+// The direction comes from the absolute count (see the header): a concurrent
+// get_subscription_matched_status() may already have zeroed current_count_change.
 void ReaderEvents::on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& status) {
-  if (status.current_count_change < 0) push(status.last_publication_handle, false);
-  if (status.current_count_change > 0) push(status.last_publication_handle, true);
+  const int32_t before = last_matched_count_;
+  last_matched_count_ = status.current_count;
+  int32_t change = status.current_count - before;
+  if (change == 0) change = status.current_count_change;  // not expected: callbacks change the count by one
+  if (change < 0) push(status.last_publication_handle, false);
+  if (change > 0) push(status.last_publication_handle, true);
 }
 
 void ReaderEvents::on_requested_incompatible_qos(fdds::DataReader*, const fdds::RequestedIncompatibleQosStatus& status) {

@@ -10,7 +10,6 @@
 #include <map>
 #include <memory>
 #include <mutex>
-#include <set>
 #include <string>
 
 #include <fastdds/dds/core/status/StatusMask.hpp>
@@ -100,7 +99,7 @@ class Reader {
         dead_writers_.erase(event.writer);
         continue;
       }
-      dead_writers_.insert(event.writer);
+      dead_writers_[event.writer] = event.at_unix_ns;
       for (const HandleBytes& instance : writers_.writer_lost(event.writer)) {
         const auto last = last_of_.find(instance);
         if (last == last_of_.end()) continue;
@@ -109,6 +108,10 @@ class Reader {
         if (on_gone_) on_gone_(key, InstanceGone::kNoWriters);
       }
     }
+  }
+
+  static int64_t unix_ns(const eprosima::fastrtps::rtps::Time_t& time) {
+    return static_cast<int64_t>(time.seconds()) * 1000000000 + static_cast<int64_t>(time.nanosec());
   }
 
   void drain() {
@@ -123,8 +126,14 @@ class Reader {
           handle_writer_events();  // it may have come back just before this sample
           // Fast DDS 2.9 hands over samples it held back (waiting for a lost
           // earlier one) when it drops their writer: old news from a writer
-          // already reported gone, which must not bring it back.
-          if (dead_writers_.count(writer) > 0) continue;
+          // already reported gone, which must not bring it back. Only samples
+          // received before the loss are that: Fast DDS takes nothing from an
+          // unmatched writer, so a later one proves it was matched again, even
+          // if its "back" event has not been seen yet (or was never told).
+          if (const auto dead = dead_writers_.find(writer); dead != dead_writers_.end()) {
+            if (unix_ns(info.reception_timestamp) <= dead->second) continue;
+            dead_writers_.erase(dead);
+          }
         }
         if (on_gone_) {
           writers_.wrote(instance, writer);
@@ -157,7 +166,7 @@ class Reader {
   // Only touched on the loop's thread.
   InstanceWriters writers_;
   std::map<HandleBytes, T> last_of_;  // instance -> its last sample (for on_gone_'s key)
-  std::set<HandleBytes> dead_writers_;  // lost and not back yet
+  std::map<HandleBytes, int64_t> dead_writers_;  // lost and not back yet -> when lost (unix ns)
   ReaderEvents events_;               // outlives reader_ (deleted in the destructor)
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
   std::mutex loop_mutex_;

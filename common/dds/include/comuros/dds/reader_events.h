@@ -2,10 +2,17 @@
 // writers were lost (liveliness lost, or unmatched when their participant's
 // lease expired) or came back (matched again, liveliness regained), warns
 // about incompatible QoS, and wakes the reader's loop; the loop thread does
-// the work (reader.h). Fast DDS calls it before it stores a sample of a
-// writer that comes back, so the loop always sees "back" before that sample.
+// the work (reader.h).
+//
+// Whether a match callback is a match or an unmatch is read from the change
+// of the absolute `current_count`, not from `current_count_change`: Fast DDS
+// 2.9.1 hands the listener its live status, and any thread calling
+// get_subscription_matched_status() meanwhile (Reader::matched_writers(),
+// polled by every waiting Requester) resets the change to 0, so a rematch
+// looked like no change and a writer stayed "lost" for good.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <mutex>
 #include <string>
@@ -23,7 +30,8 @@ class ReaderEvents : public eprosima::fastdds::dds::DataReaderListener {
 
   struct WriterEvent {
     HandleBytes writer;
-    bool alive;  // false: lost, true: back
+    bool alive;          // false: lost, true: back
+    int64_t at_unix_ns;  // when the listener heard of it (system clock, as Fast DDS's reception timestamps)
   };
   // Events since the last call, oldest first.
   std::vector<WriterEvent> take_events();
@@ -37,6 +45,9 @@ class ReaderEvents : public eprosima::fastdds::dds::DataReaderListener {
 
  private:
   void push(const eprosima::fastrtps::rtps::InstanceHandle_t& writer, bool alive);
+  // Match callbacks of one reader come one at a time (Fast DDS's discovery
+  // holds the participant's mutex), so consecutive counts differ by one.
+  int32_t last_matched_count_ = 0;
 
   std::string topic_;
   std::function<void()> wake_;
