@@ -1,0 +1,60 @@
+// The DataReaderListener behind every Reader: it only notes, in order, which
+// writers were lost (liveliness lost, or unmatched when their participant's
+// lease expired) or came back (matched again, liveliness regained), warns
+// about incompatible QoS, and wakes the reader's loop; the loop thread does
+// the work (reader.h).
+//
+// Whether a match callback is a match or an unmatch is read from the change
+// of the absolute `current_count`, not from `current_count_change`: Fast DDS
+// 2.9.1 hands the listener its live status, and any thread calling
+// get_subscription_matched_status() meanwhile (Reader::matched_writers(),
+// polled by every waiting Requester) resets the change to 0, so a rematch
+// looked like no change and a writer stayed "lost" for good.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+
+#include "comuros/dds/instance_writers.h"
+
+namespace comuros::dds {
+
+class ReaderEvents : public eprosima::fastdds::dds::DataReaderListener {
+ public:
+  ReaderEvents(std::string topic, std::function<void()> wake) : topic_(std::move(topic)), wake_(std::move(wake)) {}
+
+  struct WriterEvent {
+    HandleBytes writer;
+    bool alive;          // false: lost, true: back
+    int64_t at_unix_ns;  // when the listener heard of it (system clock, as Fast DDS's reception timestamps)
+  };
+  // Events since the last call, oldest first.
+  std::vector<WriterEvent> take_events();
+
+  void on_liveliness_changed(eprosima::fastdds::dds::DataReader* reader,
+                             const eprosima::fastdds::dds::LivelinessChangedStatus& status) override;
+  void on_subscription_matched(eprosima::fastdds::dds::DataReader* reader,
+                               const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override;
+  void on_requested_incompatible_qos(eprosima::fastdds::dds::DataReader* reader,
+                                     const eprosima::fastdds::dds::RequestedIncompatibleQosStatus& status) override;
+
+ private:
+  void push(const eprosima::fastrtps::rtps::InstanceHandle_t& writer, bool alive);
+  // Match callbacks of one reader come one at a time (Fast DDS's discovery
+  // holds the participant's mutex), so consecutive counts differ by one.
+  int32_t last_matched_count_ = 0;
+
+  std::string topic_;
+  std::function<void()> wake_;
+  std::mutex mutex_;
+  std::vector<WriterEvent> events_;
+};
+
+HandleBytes handle_bytes(const eprosima::fastrtps::rtps::InstanceHandle_t& handle);
+
+}  // namespace comuros::dds
