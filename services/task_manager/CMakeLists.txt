@@ -22,6 +22,7 @@ add_library(comuros_task_manager
   src/planning_input.cpp
   src/planning_session.cpp
   src/brain.cpp
+  src/model_trouble.cpp
   src/task_manager.cpp)
 target_include_directories(comuros_task_manager PUBLIC include)
 target_link_libraries(comuros_task_manager PUBLIC comuros_dds comuros_scenario comuros_planning

@@ -42,3 +42,14 @@ target_link_libraries(test_record PRIVATE comuros_testing comuros_process comuro
 target_compile_definitions(test_record PRIVATE COMUROS_BIN_DIR="${CMAKE_BINARY_DIR}/bin" COMUROS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 comuros_target_defaults(test_record)
 gtest_discover_tests(test_record DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 LABELS integration)
+# Bad models during a whole mission: every route of the real gateway goes to
+# the fake provider; one injected fault per test (docs/reliability.md).
+if(NOT TARGET comuros_fake_llm)
+  add_subdirectory(${CMAKE_SOURCE_DIR}/tests/fake_llm ${CMAKE_BINARY_DIR}/tests/fake_llm)
+endif()
+add_executable(test_bad_models test_bad_models.cpp)
+target_link_libraries(test_bad_models PRIVATE comuros_testing comuros_process comuros_fake_llm comuros_gateway
+                                              GTest::gtest_main)
+target_compile_definitions(test_bad_models PRIVATE COMUROS_BIN_DIR="${CMAKE_BINARY_DIR}/bin" COMUROS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+comuros_target_defaults(test_bad_models)
+gtest_discover_tests(test_bad_models DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 240 LABELS integration)

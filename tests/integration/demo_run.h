@@ -1,6 +1,7 @@
 // Running `comuros demo` as a child process while this test process watches
 // what crosses DDS on the same (isolated) domain: driver goals, results,
-// cancels and task assignments in arrival order, and the last mission plan.
+// cancels and task assignments in arrival order, the last mission plan, every
+// task status, and the LLM requests and replies through the gateway.
 #pragma once
 
 #include <sys/wait.h>
@@ -128,8 +129,24 @@ class DemoRun {
       std::lock_guard<std::mutex> lock(mutex_);
       if (!plan || p.revision() >= plan->revision()) plan = p;
     });
+    statuses_ = std::make_unique<dds::Reader<TaskStatus>>(participant_, topics::kTaskStatus, [this](const TaskStatus& s) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      task_statuses_.push_back(s);
+    });
+    llm_requests_reader_ = std::make_unique<dds::Reader<LlmRequest>>(participant_, topics::kLlmRequest,
+                                                                      [this](const LlmRequest& r) {
+                                                                        std::lock_guard<std::mutex> lock(mutex_);
+                                                                        llm_requests_.push_back(r);
+                                                                      });
+    llm_replies_reader_ = std::make_unique<dds::Reader<LlmReply>>(participant_, topics::kLlmReply, [this](const LlmReply& r) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      llm_replies_.push_back(r);
+    });
   }
   ~DemoRun() {
+    llm_replies_reader_.reset();
+    llm_requests_reader_.reset();
+    statuses_.reset();
     plans_.reset();
     events_.reset();
     assignments_.reset();
@@ -188,6 +205,33 @@ class DemoRun {
     return std::nullopt;
   }
   std::string explain() { return output + "\n" + timeline.dump(); }
+  // Every sample seen so far, in arrival order (re-sent requests appear again).
+  std::vector<TaskStatus> task_statuses() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return task_statuses_;
+  }
+  std::vector<LlmRequest> llm_requests() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return llm_requests_;
+  }
+  std::vector<LlmReply> llm_replies() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return llm_replies_;
+  }
+  // The replies to requests of one route (matched by client and request id).
+  std::vector<LlmReply> llm_replies_of(const std::string& route) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::set<std::string> ids;
+    for (const LlmRequest& r : llm_requests_) {
+      if (r.route() == route) ids.insert(r.header().client_id() + "/" + r.header().request_id());
+    }
+    std::vector<LlmReply> out;
+    for (const LlmReply& r : llm_replies_) {
+      if (ids.count(r.header().client_id() + "/" + r.header().request_id()) > 0) out.push_back(r);
+    }
+    return out;
+  }
+  const std::filesystem::path& work_dir() const { return work_; }
 
   Timeline timeline;
   std::map<std::string, std::set<std::string>> assignment_ids;  // "task/robot" -> ids
@@ -208,6 +252,12 @@ class DemoRun {
   std::unique_ptr<dds::Reader<TaskAssignment>> assignments_;
   std::unique_ptr<dds::Reader<ClassifiedEvent>> events_;
   std::unique_ptr<dds::Reader<Plan>> plans_;
+  std::unique_ptr<dds::Reader<TaskStatus>> statuses_;
+  std::unique_ptr<dds::Reader<LlmRequest>> llm_requests_reader_;
+  std::unique_ptr<dds::Reader<LlmReply>> llm_replies_reader_;
+  std::vector<TaskStatus> task_statuses_;
+  std::vector<LlmRequest> llm_requests_;
+  std::vector<LlmReply> llm_replies_;
 };
 
 }  // namespace comuros::testing

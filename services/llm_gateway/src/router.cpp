@@ -176,6 +176,7 @@ LlmReply Router::handle(const LlmRequest& request) {
       }
     }
     const auto attempt_started = Clock::now();
+    const size_t exchanges_before = trace.exchanges.size();
     auto answered = (*chosen)->complete(work);
     const double seconds = std::chrono::duration<double>(Clock::now() - attempt_started).count();
     if (!answered) {
@@ -192,10 +193,19 @@ LlmReply Router::handle(const LlmRequest& request) {
     completion = std::move(*answered);
     if (cacheable) cache_.put(cache_key, completion, Clock::now());
     used_spec = key;
+    // What this model got wrong before it answered (timeouts, drops, bad
+    // bodies): the caller can tell the user why the answer was slow.
+    json retried = json::array();
+    for (size_t i = exchanges_before; i < trace.exchanges.size(); ++i) {
+      const json& exchange = trace.exchanges[i];
+      if (exchange.contains("error")) retried.push_back(exchange["error"]);
+      else if (exchange.contains("schema_error")) retried.push_back("invalid reply: " + exchange["schema_error"].get<std::string>());
+    }
     attempts.push_back({{"model", key},
                         {"ok", true},
                         {"latency_s", seconds},
-                        {"finish_reason", completion.finish_reason}});
+                        {"finish_reason", completion.finish_reason},
+                        {"retried", retried}});
     break;
   }
   if (used_spec.empty()) return finish("every model of route '" + route + "' failed: " + errors);

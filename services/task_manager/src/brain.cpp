@@ -4,6 +4,7 @@
 
 #include "comuros/clock.h"
 #include "comuros/ids.h"
+#include "comuros/task_manager/model_trouble.h"
 #include "comuros/task_manager/plan_verifier.h"
 #include "comuros/task_manager/planning_input.h"
 #include "comuros/task_manager/records.h"
@@ -45,6 +46,10 @@ std::string input_id(const journal::Record& record) {
 
 }  // namespace
 
+bool is_planning_failure(const std::string& chat_text) {
+  return chat_text.rfind(kCouldNotPlan, 0) == 0 || chat_text.rfind(kNoValidPlan, 0) == 0;
+}
+
 Expected<Profile> parse_profile(const std::string& text) {
   if (text == "json") return Profile::kJson;
   if (text == "comuros-text") return Profile::kComurosText;
@@ -81,8 +86,21 @@ PlanningRound Planner::run(PlanningInput input, const MissionView& mission, cons
       return round;
     }
     if (!reply->ok()) {
-      round.failure = reply->error().empty() ? std::string("the model gave no answer") : reply->error();
+      const std::string error = reply->error().empty() ? std::string("the model gave no answer") : reply->error();
+      if (attempt + 1 < 2) {
+        // A bad reply is often a one-off (cut off, garbage twice in a row):
+        // ask once more, telling the model what went wrong.
+        spdlog::warn("planner request failed (attempt {}), asking again: {}", attempt + 1, error);
+        round.model_trouble.push_back("the first request failed (" + error + "), so I asked again");
+        input.previous_problems = {"your previous answer could not be used: " + error +
+                                   ". Answer again with only the JSON object, as short as the schema allows."};
+        continue;
+      }
+      round.failure = error;
       return round;
+    }
+    if (const std::string trouble = describe_model_trouble(*reply); !trouble.empty()) {
+      round.model_trouble.push_back(trouble);
     }
     ReadPlan read = options_.profile == Profile::kJson ? read_plan(reply->content(), check)
                                                        : read_text_plan(reply->content(), text_input);
@@ -460,16 +478,24 @@ bool Brain::plan(const std::string& command, const json& events, const std::stri
   PlanningRound round = planner_.run(input, view, [this](const LlmRequest& request) {
     return ports_.ask_model(request, options_.planning_timeout);
   });
+  const std::string what = command.empty() ? std::string("for the events") : "\"" + command + "\"";
   if (!round.failure.empty()) {
-    say("I could not plan: " + round.failure + ".", trigger);
+    say(std::string(kCouldNotPlan) + " " + what + " (asked the model " + std::to_string(round.attempts) +
+            " times): " + round.failure +
+            ". I need help: check the LLM providers (the gateway's deploy/llm.json, --llm or --llm-config) "
+            "and give the command again, or tell me what to do.",
+        trigger);
     return false;
   }
   if (!round.valid()) {
-    std::string text = "I could not make a valid plan (asked the model " + std::to_string(round.attempts) +
-                       " times). Problems:";
+    std::string text = std::string(kNoValidPlan) + " " + what + " (asked the model " + std::to_string(round.attempts) +
+                       " times). I need help: rephrase the command or tell me which robot should do what. Problems:";
     for (const std::string& problem : round.problems) text += "\n- " + problem;
     say(text, trigger);
     return false;
+  }
+  if (!round.model_trouble.empty()) {
+    say("The planner model had trouble before this plan: " + text::join(round.model_trouble, "; ") + ".", trigger);
   }
   const size_t before = mission_.steps().size();
   if (!record(plan_record(round.plan, trigger, replanning))) return false;

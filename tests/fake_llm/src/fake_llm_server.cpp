@@ -113,7 +113,7 @@ FakeLlmServer::FakeLlmServer(Options options) : impl_(std::make_unique<Impl>()),
         return;
       }
     }
-    const Step step = next_step();
+    const Step step = next_step(seen);
     if (!pause(step.delay_ms)) return drop(response);
     const std::string model = body.value("model", "fake");
     json message{{"role", "assistant"}, {"content", step.content}, {"refusal", nullptr}};
@@ -174,7 +174,7 @@ FakeLlmServer::FakeLlmServer(Options options) : impl_(std::make_unique<Impl>()),
         return;
       }
     }
-    const Step step = next_step();
+    const Step step = next_step(seen);
     if (!pause(step.delay_ms)) return drop(response);
     const std::string model = body.value("model", "fake");
     if (step.fault == Fault::kStatus) {
@@ -269,7 +269,20 @@ void FakeLlmServer::set_rejected_formats(std::set<std::string> formats) {
   options_.rejected_formats = std::move(formats);
 }
 
-Step FakeLlmServer::next_step() {
+void FakeLlmServer::set_responder(Responder responder) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  responder_ = std::move(responder);
+}
+
+Step FakeLlmServer::next_step(const RecordedRequest& seen) {
+  Responder responder;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    responder = responder_;
+  }
+  if (responder) {
+    if (std::optional<Step> chosen = responder(seen)) return *chosen;
+  }
   std::lock_guard<std::mutex> lock(mutex_);
   if (script_.empty()) return options_.fallback;
   Step step = script_.front();

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <thread>
 
@@ -95,7 +96,7 @@ void print_status(const char* text) { std::fprintf(stderr, "comuros demo: %s\n",
 namespace {
 
 int demo_command(int argc, char** argv) {
-  auto args = service::Args::parse(argc, argv, {"scenario", "variant", "report", "llm", "timeout", "logs", "no-color!", "ui!", "ui-port"}, 2);
+  auto args = service::Args::parse(argc, argv, {"scenario", "variant", "report", "llm", "llm-config", "timeout", "logs", "no-color!", "ui!", "ui-port"}, 2);
   if (!args) {
     std::fprintf(stderr, "comuros demo: %s\n", args.error().message.c_str());
     return 2;
@@ -138,6 +139,8 @@ int demo_command(int argc, char** argv) {
   SystemOptions system;
   system.scenario_spec = scenario_spec;
   system.llm_spec = args->get("llm", "");
+  // The children run in their own directories' context: the file must be found from anywhere.
+  if (args->has("llm-config")) system.llm_config = std::filesystem::absolute(args->get("llm-config")).string();
   system.env = {{"COMUROS_DOMAIN", std::to_string(participant_options.domain_id)},
                 {"COMUROS_PARTITION", participant_options.partition},
                 {"COMUROS_TIME_SCALE", std::to_string(time_scale)}};
@@ -228,6 +231,10 @@ int demo_command(int argc, char** argv) {
       const bool want_done = step.wait_for == "goal_completed";
       std::string failure;
       const bool reached = wait_until([&] {
+        if (const auto refused = observer.planning_failure()) {
+          failure = "the task manager could not plan: " + refused->text;
+          return true;
+        }
         const auto goals = observer.goals_of(command.id());
         if (goals.empty()) return false;
         for (const PlanGoal& goal : goals) {
@@ -246,6 +253,10 @@ int demo_command(int argc, char** argv) {
     if (outcome.reason.empty() && !interrupted) {
       std::string failure;
       const bool finished = wait_until([&] {
+        if (const auto refused = observer.planning_failure()) {
+          failure = "the task manager could not plan: " + refused->text;
+          return true;
+        }
         const auto plan = observer.plan();
         if (!plan || plan->goals().empty()) return false;
         for (const PlanGoal& goal : plan->goals()) {
@@ -320,7 +331,7 @@ int demo_command(int argc, char** argv) {
 }  // namespace
 
 const bool registered = register_command(
-    "demo", {"demo [--scenario NAME|DIR|FILE] [--variant NAME] [--report FILE] [--llm SPEC] [--timeout S] [--logs DIR] [--no-color] "
+    "demo", {"demo [--scenario NAME|DIR|FILE] [--variant NAME] [--report FILE] [--llm SPEC] [--llm-config FILE] [--timeout S] [--logs DIR] [--no-color] "
              "[--ui [--ui-port N]]",
              "start the whole system for a scenario, play its script, print the chat; exit 0 only if the mission "
              "completed; --variant applies one of the scenario's variants; --ui also serves the web interface (prints its URL) and keeps it open until Ctrl-C",

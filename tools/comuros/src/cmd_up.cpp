@@ -5,6 +5,7 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <thread>
 
 #include "command.h"
@@ -23,7 +24,7 @@ std::atomic<bool> stop{false};
 void on_signal(int) { stop = true; }
 
 int up_command(int argc, char** argv) {
-  auto args = service::Args::parse(argc, argv, {"scenario", "llm", "logs"}, 2);
+  auto args = service::Args::parse(argc, argv, {"scenario", "llm", "llm-config", "logs"}, 2);
   if (!args) {
     std::fprintf(stderr, "comuros up: %s\n", args.error().message.c_str());
     return 2;
@@ -41,6 +42,8 @@ int up_command(int argc, char** argv) {
   SystemOptions system;
   system.scenario_spec = args->get("scenario", "hardware_experiment");
   system.llm_spec = args->get("llm", "");
+  // The children run in their own directories' context: the file must be found from anywhere.
+  if (args->has("llm-config")) system.llm_config = std::filesystem::absolute(args->get("llm-config")).string();
   system.env = {{"COMUROS_DOMAIN", std::to_string(options.domain_id)},
                 {"COMUROS_PARTITION", options.partition},
                 {"COMUROS_TIME_SCALE",
@@ -77,7 +80,7 @@ int up_command(int argc, char** argv) {
 }  // namespace
 
 const bool up_registered = register_command(
-    "up", {"up [--scenario NAME|DIR|FILE] [--llm SPEC] [--logs DIR]",
+    "up", {"up [--scenario NAME|DIR|FILE] [--llm SPEC] [--llm-config FILE] [--logs DIR]",
            "start the scenario's whole system and keep it running until Ctrl-C (use say/event/tasks/watch/wait)",
            up_command});
 

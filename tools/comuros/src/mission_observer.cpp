@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "comuros/dds/names.h"
+#include "comuros/task_manager/brain.h"
 
 namespace comuros::cli {
 
@@ -81,6 +82,14 @@ std::optional<WorldState> MissionObserver::world() const {
 std::vector<ChatRecord> MissionObserver::chat() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return chat_;
+}
+
+std::optional<ChatRecord> MissionObserver::planning_failure() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (const ChatRecord& record : chat_) {
+    if (record.role == "task_manager" && task_manager::is_planning_failure(record.text)) return record;
+  }
+  return std::nullopt;
 }
 
 std::vector<PlanGoal> MissionObserver::goals_of(const std::string& command_id) const {

@@ -37,6 +37,9 @@ class MissionObserver {
   std::optional<Plan> plan() const;
   std::optional<WorldState> world() const;
   std::vector<ChatRecord> chat() const;
+  // The task manager's first "I could not plan ..." message (it tells the
+  // user why and asks for help: a demo has nobody to give it), if any.
+  std::optional<ChatRecord> planning_failure() const;
 
   // Goals created by this command (origin), with their states.
   std::vector<PlanGoal> goals_of(const std::string& command_id) const;

@@ -25,7 +25,8 @@ Status start_system(process::ProcessGroup& group, const scenario::Scenario& scen
   std::vector<process::ChildSpec> specs;
   specs.push_back({"world-sim", bin / "comuros-world-sim", {"--scenario", scenario_file}, options.env});
   std::vector<std::string> gateway_args;
-  if (!options.llm_spec.empty()) gateway_args = {"--llm", options.llm_spec};
+  if (!options.llm_config.empty()) gateway_args = {"--config", options.llm_config};
+  if (!options.llm_spec.empty()) gateway_args.insert(gateway_args.end(), {"--llm", options.llm_spec});
   specs.push_back({"llm-gateway", bin / "comuros-llm-gateway", gateway_args, options.env});
   specs.push_back({"event-classifier", bin / "comuros-event-classifier", {"--scenario", scenario_file}, options.env});
   // The journal lives with this run's logs: a fresh system starts a fresh mission.

@@ -18,6 +18,7 @@ namespace comuros::cli {
 struct SystemOptions {
   std::string scenario_spec;
   std::string llm_spec;                       // "" = routes from deploy/llm.json
+  std::string llm_config;                     // "" = deploy/llm.json; else the gateway's --config FILE
   std::map<std::string, std::string> env;     // COMUROS_DOMAIN, COMUROS_PARTITION, ...
 };
 

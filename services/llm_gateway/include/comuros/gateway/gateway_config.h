@@ -19,7 +19,7 @@ namespace comuros::gateway {
 
 struct HttpSettings {
   double connect_timeout_s = 5.0;
-  double read_timeout_s = 120.0;  // longest silence while waiting for bytes of a reply
+  double read_timeout_s = 30.0;  // longest silence while waiting for bytes of a reply (below callers' 60 s deadlines: a retry must fit)
 };
 
 struct RetrySettings {

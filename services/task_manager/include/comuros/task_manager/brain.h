@@ -85,11 +85,21 @@ struct PlanningRound {
   std::vector<std::string> warnings;
   int attempts = 0;
   std::string failure;                // the model could not be asked (gateway down, ...)
+  std::vector<std::string> model_trouble;  // failed models, fallbacks, retries and re-asks on the way (for the chat)
   bool valid() const { return failure.empty() && problems.empty(); }
 };
 
+// The chat texts that start the brain's message when a planning round gave
+// no plan (the user is told why and asked for help); `comuros demo` ends a
+// mission on them instead of waiting for its timeout.
+inline constexpr const char* kCouldNotPlan = "I could not plan";
+inline constexpr const char* kNoValidPlan = "I could not make a valid plan";
+bool is_planning_failure(const std::string& chat_text);
+
 // Builds requests for a profile and reads the replies, verifying each plan;
-// asks once more with the exact problems when a plan is rejected.
+// asks once more with the exact problems when a plan is rejected, and once
+// more with the error when the gateway's reply failed (every model of the
+// chain failed: a cut-off reply, a reply that stayed invalid after repair).
 class Planner {
  public:
   Planner(const scenario::Scenario& scenario, BrainOptions options) : scenario_(scenario), options_(options) {}

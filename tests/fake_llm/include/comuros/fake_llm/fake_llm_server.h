@@ -11,6 +11,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -64,6 +65,12 @@ struct RecordedRequest {
   double at_unix_s = 0.0;
 };
 
+// Decides the answer to one request from what was asked (e.g. a test that
+// answers like a real model from the request's content and injects a fault
+// into one chosen request); std::nullopt leaves it to the script. Called
+// without the server's lock held, on the request's own thread, so it may block.
+using Responder = std::function<std::optional<Step>(const RecordedRequest&)>;
+
 class FakeLlmServer {
  public:
   explicit FakeLlmServer(Options options = {});
@@ -79,6 +86,7 @@ class FakeLlmServer {
   void script(const std::vector<Step>& steps);
   void set_fallback(Step step);
   void set_rejected_formats(std::set<std::string> formats);
+  void set_responder(Responder responder);  // consulted before the script
 
   std::vector<RecordedRequest> requests() const;
   size_t request_count() const;
@@ -86,7 +94,7 @@ class FakeLlmServer {
 
  private:
   struct Impl;
-  Step next_step();
+  Step next_step(const RecordedRequest& seen);
   RecordedRequest record(const std::string& path, const std::string& authorization, const std::string& body);
   bool pause(int delay_ms);  // false if the server is stopping
 
@@ -95,6 +103,7 @@ class FakeLlmServer {
   mutable std::mutex mutex_;
   mutable std::condition_variable changed_;
   Options options_;
+  Responder responder_;
   std::deque<Step> script_;
   std::vector<RecordedRequest> requests_;
   bool stopping_ = false;
