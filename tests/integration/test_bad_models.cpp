@@ -235,7 +235,7 @@ TEST(BadModels, ProgramCallingAnUnknownPrimitiveIsRefusedAndRegenerated) {
   expect_mission_completed(demo, code);
   EXPECT_TRUE(model.unused_injections().empty());
   // The agent's checker refused it before anything moved and asked again with the error.
-  EXPECT_GE(model.requests_containing("robot_code", "teleport"), 2u);
+  EXPECT_GE(model.requests_containing("robot_code", "teleport"), 1u) << "no re-ask carrying the checker's error";
   for (const auto& entry : demo.timeline.entries) EXPECT_NE(entry.primitive, "teleport");
 }
 

@@ -539,6 +539,18 @@ void Brain::send(const Step& step, const std::string& robot) {
 
 void Brain::publish_plan(const std::string& message) {
   Plan plan = mission_.snapshot("mission", static_cast<uint32_t>(journal_.last_seq()), last_trigger_, message);
+  // A goal whose failed step waits for its replan is not failed yet: watchers
+  // (`comuros demo`, the web interface) must not take it for the end.
+  std::map<std::string, std::string> replanning;  // goal -> failed step
+  for (const SettlingFailure& failure : settling_) {
+    if (const Step* step = mission_.step(failure.trigger.step())) replanning[step->goal] = step->id;
+  }
+  for (PlanGoal& goal : plan.goals()) {
+    const auto waiting = replanning.find(goal.id());
+    if (waiting == replanning.end() || goal.state() != TASK_FAILED) continue;
+    goal.state(TASK_IN_PROGRESS);
+    goal.reason("step " + waiting->second + " failed; replanning");
+  }
   plan.stamp(wall_now_s());
   ports_.publish(plan);
 }

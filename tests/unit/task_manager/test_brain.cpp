@@ -26,8 +26,15 @@ struct ScriptedPorts : BrainPorts {
   std::vector<ChatMessage> chats;
   std::vector<Plan> plans;
 
+  std::deque<LlmReply> full_replies;  // answered before `replies` (failures, attempts, retries)
+
   Expected<LlmReply> ask_model(const LlmRequest& request, std::chrono::milliseconds) override {
     requests.push_back(request);
+    if (!full_replies.empty()) {
+      LlmReply scripted = full_replies.front();
+      full_replies.pop_front();
+      return scripted;
+    }
     LlmReply reply;
     if (replies.empty()) {
       reply.ok(false);
@@ -220,6 +227,53 @@ TEST_F(Fixture, PlanStillInvalidAfterTheRetryIsExplained) {
   EXPECT_TRUE(ports.said("waffle is not holding green_object")) << ports.chat_dump();
 }
 
+TEST_F(Fixture, FailedGatewayReplyIsAskedOnceMoreWithTheError) {
+  LlmReply cut;
+  cut.ok(false);
+  cut.error("every model of route 'planner' failed: openai:m@http://h/v1: the reply was cut off at max_tokens=2048");
+  ports.full_replies.push_back(cut);
+  ports.replies.push_back(plan_json("new1", "independent", {step_json("s1", "task", {"waffle"}, "go to bottle", {}, "new1")}));
+  say("c1", "waffle go to the bottle");
+  ASSERT_EQ(ports.requests.size(), 2u);
+  EXPECT_NE(ports.requests[1].messages_json().find("your previous answer could not be used"), std::string::npos);
+  EXPECT_NE(ports.requests[1].messages_json().find("cut off at max_tokens=2048"), std::string::npos);
+  EXPECT_EQ(ports.assignments.size(), 1u);
+  EXPECT_TRUE(ports.said("The planner model had trouble before this plan: the first request failed")) << ports.chat_dump();
+}
+
+TEST_F(Fixture, GatewayFailingTwiceTellsTheUserWhyAndAsksForHelp) {
+  LlmReply down;
+  down.ok(false);
+  down.error("every model of route 'planner' failed: openai:a@http://a/v1: HTTP 503; openai:b@http://b/v1: connection dropped");
+  ports.full_replies.push_back(down);
+  ports.full_replies.push_back(down);
+  say("c1", "waffle go to the bottle");
+  EXPECT_EQ(ports.requests.size(), 2u);
+  EXPECT_TRUE(ports.assignments.empty());
+  ASSERT_FALSE(ports.chats.empty());
+  const std::string last = ports.chats.back().text();
+  EXPECT_TRUE(is_planning_failure(last)) << last;
+  EXPECT_EQ(ports.chats.back().ref(), "c1");
+  EXPECT_NE(last.find("\"waffle go to the bottle\" (asked the model 2 times)"), std::string::npos) << last;
+  EXPECT_NE(last.find("openai:a@http://a/v1: HTTP 503; openai:b@http://b/v1: connection dropped"), std::string::npos) << last;
+  EXPECT_NE(last.find("I need help"), std::string::npos) << last;
+}
+
+TEST_F(Fixture, PlanFromAFallbackModelIsAnnounced) {
+  LlmReply fallback;
+  fallback.ok(true);
+  fallback.content(plan_json("new1", "independent", {step_json("s1", "task", {"waffle"}, "go to bottle", {}, "new1")}));
+  fallback.attempts_json(json::array({{{"model", "openai:a@http://a/v1"}, {"ok", false}, {"error", "timed out"}},
+                                      {{"model", "openai:b@http://b/v1"}, {"ok", true}, {"retried", json::array()}}})
+                             .dump());
+  ports.full_replies.push_back(fallback);
+  say("c1", "waffle go to the bottle");
+  EXPECT_EQ(ports.assignments.size(), 1u);
+  EXPECT_TRUE(ports.said("The planner model had trouble before this plan: openai:a@http://a/v1 failed (timed out); "
+                         "answered by openai:b@http://b/v1."))
+      << ports.chat_dump();
+}
+
 TEST_F(Fixture, IrrelevantEventChangesNothingAndSaysSo) {
   ports.replies.push_back(plan_json("new1", "independent", {step_json("s1", "task", {"waffle"}, "go to bottle", {}, "new1")}));
   say("c1", "waffle go to the bottle");
@@ -268,6 +322,11 @@ TEST_F(Fixture, FailedStepTriggersAReplanOnceItsSettleTimeIsOver) {
   status("t1", "waffle", TASK_FAILED, "go_to(bottle) failed: blocked");
   brain->on_tick();
   EXPECT_EQ(ports.requests.size(), 1u) << "the replan waits for what the robot may report with it";
+  // Meanwhile the goal is published as still in progress: its replan is pending, it has not failed.
+  ASSERT_FALSE(ports.plans.empty());
+  ASSERT_EQ(ports.plans.back().goals().size(), 1u);
+  EXPECT_EQ(ports.plans.back().goals()[0].state(), TASK_IN_PROGRESS);
+  EXPECT_EQ(ports.plans.back().goals()[0].reason(), "step t1 failed; replanning");
   std::this_thread::sleep_for(std::chrono::milliseconds(40));
   brain->on_tick();
   ASSERT_EQ(ports.requests.size(), 2u) << ports.chat_dump();
