@@ -190,7 +190,7 @@ int bench_latency(int argc, char** argv) {
   std::vector<double> hops;
   for (const double trip : *trips) hops.push_back(trip / 2.0);
 
-  SystemOptions system{"hardware_experiment", "builtin", env};
+  SystemOptions system{"hardware_experiment", "builtin", env, ""};
   if (Status started = start_system(group, *scenario, system); !started) return fail(started.error().message, group);
   if (Status ready = wait_until_ready(group, observer, *scenario, 60s, [] { return true; }); !ready) {
     return fail(ready.error().message, group);
@@ -238,7 +238,7 @@ int bench_latency(int argc, char** argv) {
     dds::Writer<UserCommand> run_commands(run_participant, topics::kUserCommand);
     process::ProcessGroup run_group(group.log_dir() / ("event-" + std::to_string(i)));
     const std::string where = "event run " + std::to_string(i) + ": ";
-    if (Status started = start_system(run_group, *scenario, {"hardware_experiment", "builtin", run_env}); !started) {
+    if (Status started = start_system(run_group, *scenario, {"hardware_experiment", "builtin", run_env, ""}); !started) {
       event_error = where + started.error().message;
       break;
     }

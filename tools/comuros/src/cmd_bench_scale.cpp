@@ -147,7 +147,7 @@ int bench_scale(int argc, char** argv) {
   // (at most its --robot-wait, 10 s), so its answer to a probe sent at once
   // marks when it saw all N.
   const auto launch = Clock::now();
-  SystemOptions system{(*dir / "scenario.json").string(), "builtin", bench_child_env(options)};
+  SystemOptions system{(*dir / "scenario.json").string(), "builtin", bench_child_env(options), ""};
   if (Status started = start_system(group, *scenario, system); !started) return fail(started.error().message, group);
   const double spawn_ms = ms_between(launch, Clock::now());
   if (!commands.wait_for_readers(1, timeout)) return fail("the task manager's command reader never matched", group);

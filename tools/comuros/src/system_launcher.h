@@ -18,8 +18,8 @@ namespace comuros::cli {
 struct SystemOptions {
   std::string scenario_spec;
   std::string llm_spec;                       // "" = routes from deploy/llm.json
-  std::string llm_config;                     // "" = deploy/llm.json; else the gateway's --config FILE
   std::map<std::string, std::string> env;     // COMUROS_DOMAIN, COMUROS_PARTITION, ...
+  std::string llm_config;                     // "" = deploy/llm.json; else the gateway's --config FILE
 };
 
 // Service names each child announces on comuros/services, for readiness.
