@@ -29,8 +29,8 @@ class ModelStandIn {
   struct Injection {
     std::string name;   // for messages
     std::string route;  // planner | classifier | robot_code
-    // Whether this request (its DDS context) gets the fault; once only.
-    std::function<bool(const nlohmann::json& context)> when = [](const nlohmann::json&) { return true; };
+    // Whether this request (its DDS context) gets the fault; once only. Empty: the first of the route.
+    std::function<bool(const nlohmann::json& context)> when;
     // The faulty answer, from the valid one.
     std::function<fake_llm::Step(const std::string& valid)> make;
   };
@@ -47,7 +47,17 @@ class ModelStandIn {
     injections_.push_back({std::move(injection), false});
   }
   void attach(fake_llm::FakeLlmServer& server) {
-    server.set_responder([this](const fake_llm::RecordedRequest& seen) { return answer(seen); });
+    server.set_responder([this](const fake_llm::RecordedRequest& seen) -> std::optional<fake_llm::Step> {
+      try {
+        return answer(seen);
+      } catch (const std::exception& error) {  // a bug here must show in the gateway's error, not as a bare 500
+        fake_llm::Step step;
+        step.fault = fake_llm::Fault::kStatus;
+        step.status = 500;
+        step.error_message = std::string("model stand-in failed: ") + error.what();
+        return step;
+      }
+    });
   }
 
   std::vector<Answered> answered() {
@@ -128,7 +138,7 @@ class ModelStandIn {
     std::lock_guard<std::mutex> lock(mutex_);
     Answered record{request->route(), "", messages};
     for (auto& [injection, used] : injections_) {
-      if (used || injection.route != request->route() || !injection.when(completion_request.context)) continue;
+      if (used || injection.route != request->route() || (injection.when && !injection.when(completion_request.context))) continue;
       used = true;
       step = injection.make(valid->content);
       record.injection = injection.name;

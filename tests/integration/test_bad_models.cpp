@@ -71,7 +71,12 @@ void expect_mission_completed(DemoRun& demo, int exit_code) {
   ASSERT_EQ(exit_code, 0) << "demo failed:\n" << demo.explain();
   EXPECT_TRUE(demo.report.value("completed", false)) << demo.report.dump(2);
   ASSERT_FALSE(demo.report["tasks"].empty());
-  for (const json& task : demo.report["tasks"]) EXPECT_EQ(task["status"], "COMPLETED") << task.dump();
+  for (const json& task : demo.report["tasks"]) {
+    // A failed step the task manager replanned stays in the report, CANCELLED, saying so.
+    const bool replaced = task["status"] == "CANCELLED" &&
+                          task.value("detail", "").find("replaced by a new plan") != std::string::npos;
+    EXPECT_TRUE(task["status"] == "COMPLETED" || replaced) << task.dump();
+  }
   const long place_done = demo.timeline.find("result", "waffle", "place_on", 0, DRIVER_OK);
   EXPECT_GE(place_done, 0) << "waffle never put the object back\n" << demo.timeline.dump();
 }
@@ -244,7 +249,10 @@ TEST(BadModels, ProgramLoopingForeverIsStoppedFailedAndReplanned) {
   FakeLlmServer fake;
   ModelStandIn model(demo);
   model.attach(fake);
-  model.inject({"endless loop", "robot_code", {}, [](const std::string&) {
+  // The last program of the mission (waffle's resumed trip), so no stop cuts the loop short.
+  model.inject({"endless loop", "robot_code",
+                [](const json& context) { return context.value("task", "").rfind("resume go to", 0) == 0; },
+                [](const std::string&) {
                   return reply_with("local n = 0\nwhile true do n = n + 1 end\n");
                 }});
   const int code = demo.run(base_args(write_gateway_config(demo, {spec_of(fake, "fake-coder")})));
@@ -263,8 +271,11 @@ TEST(BadModels, ProgramLoopingForeverIsStoppedFailedAndReplanned) {
 // --- a stalled provider, a provider down for the whole run ---------------------------
 
 // The first planning request stalls longer than the gateway's read timeout
-// (scaled: 1 s for a 6 s stall; `RealSixtySecondStall` below is the real
+// (scaled: 1 s for a 12 s stall; `RealSixtySecondStall` below is the real
 // thing): the timeout fires, the request is retried, the user is told.
+// libcurl's low-speed check averages over a few seconds that include the
+// upload of the prompt, so with a large prompt a 1 s read timeout fires
+// after ~5 s; the stall is longer than that.
 TEST(BadModels, StalledReplyTimesOutIsRetriedAndTheUserIsTold) {
   DemoRun demo("bad-model-stall");
   FakeLlmServer fake;
@@ -272,7 +283,7 @@ TEST(BadModels, StalledReplyTimesOutIsRetriedAndTheUserIsTold) {
   model.attach(fake);
   model.inject({"stall", "planner", {}, [](const std::string& valid) {
                   Step step = reply_with(valid);
-                  step.delay_ms = 6000;
+                  step.delay_ms = 12000;
                   return step;
                 }});
   GatewaySettings settings;
