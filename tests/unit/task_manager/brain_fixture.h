@@ -28,8 +28,15 @@ struct ScriptedPorts : BrainPorts {
   std::vector<ChatMessage> chats;
   std::vector<Plan> plans;
 
+  std::deque<LlmReply> full_replies;  // answered before `replies` (failures, attempts, retries)
+
   Expected<LlmReply> ask_model(const LlmRequest& request, std::chrono::milliseconds) override {
     requests.push_back(request);
+    if (!full_replies.empty()) {
+      LlmReply scripted = full_replies.front();
+      full_replies.pop_front();
+      return scripted;
+    }
     LlmReply reply;
     if (replies.empty()) {
       reply.ok(false);
