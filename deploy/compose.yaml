@@ -45,7 +45,14 @@ x-comuros-environment: &comuros-environment
 services:
   world-sim:
     <<: *comuros-service
-    command: ["comuros-world-sim", "--scenario", "${COMUROS_SCENARIO:-hardware_experiment}"]
+    # Like the journal, the world's snapshot outlives restarts (a restarted
+    # world continues where it was); one per partition.
+    command:
+      - comuros-world-sim
+      - --scenario
+      - ${COMUROS_SCENARIO:-hardware_experiment}
+      - --snapshot
+      - ${COMUROS_STATE_DIR:-/tmp/comuros-state}/world-${COMUROS_PARTITION:-default}.snapshot
     environment: *comuros-environment
 
   llm-gateway:

@@ -1,5 +1,5 @@
 # comuros_world: the world model (pure C++ with Eigen, no DDS).
-add_library(comuros_world STATIC src/world.cpp)
+add_library(comuros_world STATIC src/world.cpp src/snapshot_file.cpp)
 target_include_directories(comuros_world PUBLIC include)
 target_link_libraries(comuros_world PUBLIC comuros_scenario Eigen3::Eigen)
 comuros_target_defaults(comuros_world)

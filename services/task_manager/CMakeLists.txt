@@ -13,6 +13,7 @@ add_library(comuros_task_manager
   src/robot_names.cpp
   src/plan_verifier.cpp
   src/belief.cpp
+  src/watchdog.cpp
   src/history.cpp
   src/chat_log.cpp
   src/prompt.cpp

@@ -42,3 +42,9 @@ target_link_libraries(test_record PRIVATE comuros_testing comuros_process comuro
 target_compile_definitions(test_record PRIVATE COMUROS_BIN_DIR="${CMAKE_BINARY_DIR}/bin" COMUROS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 comuros_target_defaults(test_record)
 gtest_discover_tests(test_record DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 LABELS integration)
+# Crashes: each process of the mission killed (SIGKILL) at a seeded random moment and restarted (crash_run.h).
+add_executable(test_crash test_crash.cpp)
+target_link_libraries(test_crash PRIVATE comuros_testing comuros_process comuros_scenario GTest::gtest_main)
+target_compile_definitions(test_crash PRIVATE COMUROS_BIN_DIR="${CMAKE_BINARY_DIR}/bin" COMUROS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+comuros_target_defaults(test_crash)
+gtest_discover_tests(test_crash DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 LABELS integration)

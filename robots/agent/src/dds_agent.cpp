@@ -96,6 +96,7 @@ struct PendingCall {
   std::mutex mutex;
   std::condition_variable done;
   std::optional<Expected<DriverResult>> reply;
+  std::atomic<bool> give_up{false};  // the call is abandoned: stop waiting and re-sending
 };
 
 }  // namespace
@@ -117,13 +118,15 @@ PrimitiveResult DdsDriverPort::execute(const DriverCall& call, const std::atomic
   // driver's full timeout: after a cancel the driver gets `cancel_grace` to answer.
   auto pending = std::make_shared<PendingCall>();
   std::thread caller([this, goal, pending] {
-    auto reply = requester_.call(goal, options_.driver_timeout);
+    auto reply = requester_.call(goal, options_.driver_timeout, &pending->give_up);
     std::lock_guard<std::mutex> lock(pending->mutex);
     pending->reply.emplace(std::move(reply));
     pending->done.notify_all();
   });
   std::unique_lock<std::mutex> lock(pending->mutex);
   std::optional<std::chrono::steady_clock::time_point> cancelled_at;
+  std::optional<std::chrono::steady_clock::time_point> unmatched_since;
+  bool driver_lost = false;
   while (!pending->reply) {
     pending->done.wait_for(lock, std::chrono::milliseconds(20));
     if (pending->reply) break;
@@ -137,11 +140,30 @@ PrimitiveResult DdsDriverPort::execute(const DriverCall& call, const std::atomic
     }
     if (cancel.load() && !cancelled_at) cancelled_at = now;
     if (cancelled_at && now - *cancelled_at > options_.cancel_grace) break;
+    // A killed driver is unmatched once its DDS lease runs out. Its goal has
+    // died with it: fail the primitive now instead of waiting for the
+    // driver timeout, and never re-send it to a restarted driver (which would
+    // run it again behind the task manager's back).
+    if (requester_.service_matched()) {
+      unmatched_since.reset();
+    } else {
+      if (!unmatched_since) unmatched_since = now;
+      if (now - *unmatched_since >= options_.driver_lost_grace) {
+        driver_lost = true;
+        break;
+      }
+    }
   }
   if (!pending->reply) {
+    pending->give_up = true;
     lock.unlock();
     std::lock_guard<std::mutex> abandoned(abandoned_mutex_);
     abandoned_.push_back(std::move(caller));
+    if (driver_lost) {
+      spdlog::warn("{}: driver lost during {} ({})", robot_, call.primitive, call.goal_id);
+      return {false, "failed: the driver of " + robot_ + " went away during " + call.primitive +
+                         " (no driver matched on " + std::string(topics::kDriverGoal.name) + "); the goal is abandoned", {}};
+    }
     return {false, "cancelled; the driver did not confirm within " +
                        std::to_string(options_.cancel_grace.count()) + " ms", {}};
   }

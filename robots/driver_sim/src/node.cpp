@@ -139,6 +139,18 @@ struct DriverNode::Impl {
           spdlog::info("{}: cancel {} ({})", robot, cancel.goal_id().empty() ? "*" : cancel.goal_id(), cancel.reason());
           driver->cancel(cancel.goal_id(), cancel.reason());
         });
+    // The robot's agent publishes comuros/robot_state with a liveliness lease.
+    // When it is gone (killed, machine lost) nobody waits for this driver's
+    // result any more and the task manager replans the robot's work: stop the
+    // running goal instead of finishing it behind everyone's back. The
+    // returning agent reads the real state from comuros/driver/state.
+    agent_reader = std::make_unique<dds::Reader<RobotState>>(
+        participant, topics::kRobotState, [](const RobotState&) {},
+        [this](const RobotState& key, dds::InstanceGone) {
+          if (key.robot() != robot) return;
+          spdlog::warn("{}: its agent is gone; stopping the running goal", robot);
+          driver->cancel("", "the robot's agent is gone");
+        });
     goal_replier = std::make_unique<GoalReplier>(participant, topics::kDriverGoal, topics::kDriverResult,
                                                  [this](const DriverGoal& goal, GoalReplier::Reply reply) {
                                                    if (goal.robot() != robot) return;  // another robot's driver answers
@@ -151,6 +163,7 @@ struct DriverNode::Impl {
     shutdown(5s);
     stop_states();
     goal_replier.reset();
+    agent_reader.reset();
     cancel_reader.reset();
     world_reader.reset();
   }
@@ -255,6 +268,7 @@ struct DriverNode::Impl {
 
   std::unique_ptr<dds::Reader<WorldState>> world_reader;
   std::unique_ptr<dds::Reader<DriverCancel>> cancel_reader;
+  std::unique_ptr<dds::Reader<RobotState>> agent_reader;
   std::unique_ptr<GoalReplier> goal_replier;
 };
 

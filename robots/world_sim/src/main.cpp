@@ -1,4 +1,5 @@
-// comuros-world-sim --scenario SPEC: the simulated world of one scenario.
+// comuros-world-sim --scenario SPEC [--snapshot FILE]: the simulated world of one scenario.
+// --snapshot: start from FILE when it exists (a restart after a crash) and keep it up to date.
 #include <cstdio>
 #include <cstdlib>
 
@@ -13,11 +14,13 @@
 
 namespace {
 
-constexpr const char* kUsage = "usage: comuros-world-sim --scenario SPEC   (scenario folder, scenario.json or name)";
+constexpr const char* kUsage =
+    "usage: comuros-world-sim --scenario SPEC [--snapshot FILE]   (scenario folder, scenario.json or name; FILE: "
+    "where the world keeps its state across restarts)";
 
 int body(int argc, char** argv) {
   using namespace comuros;
-  auto args = service::Args::parse(argc, argv, {"scenario"});
+  auto args = service::Args::parse(argc, argv, {"scenario", "snapshot"});
   if (!args) throw ConfigError(args.error().message + "\n" + kUsage);
   if (!args->has("scenario")) throw ConfigError(std::string("--scenario is required\n") + kUsage);
   auto loaded = scenario::load(args->get("scenario"));
@@ -26,7 +29,7 @@ int body(int argc, char** argv) {
   const double scale = std::getenv("COMUROS_TIME_SCALE") != nullptr ? SimClock::from_env().scale()
                                                                      : loaded->time_scale;
   service::Service svc("world-sim", "world-sim");
-  world::WorldNode node(svc.participant(), *loaded, scale);
+  world::WorldNode node(svc.participant(), *loaded, scale, args->get("snapshot", ""));
   spdlog::info("world {} running: {} robots, {} objects, time scale {}", loaded->name, loaded->robots.size(),
                loaded->objects.size(), scale);
   svc.announce("ready", loaded->name);

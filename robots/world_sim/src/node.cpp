@@ -2,12 +2,15 @@
 
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include <spdlog/spdlog.h>
 
 #include "comuros/dds/request_reply.h"
 #include "comuros/dds/topics.h"
 #include "comuros/dds/writer.h"
+#include "comuros/errors.h"
+#include "comuros/world/snapshot_file.h"
 
 namespace comuros::world {
 
@@ -72,9 +75,23 @@ struct WorldNode::Impl {
   WorldReplier replier;
 };
 
-WorldNode::WorldNode(dds::Participant& participant, const scenario::Scenario& scenario, double time_scale)
-    : time_scale_(time_scale), world_(scenario) {
+WorldNode::WorldNode(dds::Participant& participant, const scenario::Scenario& scenario, double time_scale,
+                     std::filesystem::path snapshot)
+    : time_scale_(time_scale), snapshot_file_(std::move(snapshot)), world_(scenario) {
   if (!(time_scale_ > 0.0)) time_scale_ = 1.0;
+  if (!snapshot_file_.empty()) {
+    std::error_code ignored;  // a missing folder is reported by the first save
+    if (snapshot_file_.has_parent_path()) std::filesystem::create_directories(snapshot_file_.parent_path(), ignored);
+    auto loaded = load_snapshot(snapshot_file_);
+    if (!loaded) throw ConfigError(loaded.error().message);
+    if (*loaded) {
+      if (Status restored = world_.restore(**loaded); !restored) {
+        throw ConfigError(restored.error().message + " (" + snapshot_file_.string() + "; delete it to start afresh)");
+      }
+      spdlog::warn("world {} restarted from its snapshot {} (t={} s)", world_.name(), snapshot_file_.string(),
+                   format_m(world_.sim_time()));
+    }
+  }
   impl_ = std::make_unique<Impl>(participant, *this);
   thread_ = std::thread([this] { loop(); });
 }
@@ -108,8 +125,10 @@ void WorldNode::loop() {
   const auto period = std::chrono::duration_cast<clock::duration>(
       std::chrono::duration<double>(step_wall_s * steps_per_tick));
   auto next = clock::now();
+  auto next_snapshot = next;
   while (!stopping_) {
     WorldState state;
+    std::optional<World::Snapshot> snapshot;
     {
       std::unique_lock<std::mutex> lock(mutex_);
       for (int i = 0; i < steps_per_tick; ++i) world_.step(kStepSeconds);
@@ -119,7 +138,14 @@ void WorldNode::loop() {
       for (const Entity& entity : world_.entities()) state.entities().push_back(to_state(entity));
       // Publish the state first, so a driver answered below already sees it.
       if (Status written = impl_->state_writer.write(state); !written) spdlog::warn("{}", written.error().message);
+      if (!snapshot_file_.empty() && clock::now() >= next_snapshot) {
+        snapshot = world_.snapshot();
+        next_snapshot = clock::now() + kSnapshotPeriod;
+      }
       deliver_finished(lock);
+    }
+    if (snapshot) {
+      if (Status saved = save_snapshot(snapshot_file_, *snapshot); !saved) spdlog::warn("{}", saved.error().message);
     }
     next += period;
     const auto now = clock::now();

@@ -776,3 +776,50 @@ const World::Place* World::find_place(const std::string& place_name) const {
 }
 
 }  // namespace comuros::world
+
+namespace comuros::world {
+
+World::Snapshot World::snapshot() const {
+  Snapshot out;
+  out.world = name_;
+  out.sim_time = sim_time_;
+  for (const Entity& entity : entities()) {
+    if (entity.kind == "robot" || entity.kind == "object") out.entities.push_back(entity);
+  }
+  out.fired = fired_;
+  return out;
+}
+
+Status World::restore(const Snapshot& snapshot) {
+  if (snapshot.world != name_) {
+    return make_error(ErrorCode::kInvalidArgument, "the world snapshot is of world '" + snapshot.world +
+                                                       "', this simulation runs '" + name_ + "'");
+  }
+  sim_time_ = snapshot.sim_time;
+  for (Robot& robot : robots_) robot.holding.clear();
+  for (const Entity& entity : snapshot.entities) {
+    if (Robot* robot = entity.kind == "robot" ? find_robot(entity.name) : nullptr) {
+      robot->position = {entity.x, entity.y};
+      robot->theta = entity.theta;
+      if (!robot->posture.empty() && !entity.posture.empty()) robot->posture = entity.posture;
+      robot->activity = Activity::kNone;
+    } else if (Object* object = entity.kind == "object" ? find_object(entity.name) : nullptr) {
+      object->position = {entity.x, entity.y};
+      object->z = entity.z;
+      object->support = entity.support;
+    }
+  }
+  for (const Object& object : objects_) {
+    if (object.support.rfind("held:", 0) != 0) continue;
+    if (Robot* holder = find_robot(object.support.substr(5))) holder->holding = object.name;
+  }
+  fired_ = snapshot.fired;
+  for (Disruption& disruption : disruptions_) {
+    disruption.fired = std::find(fired_.begin(), fired_.end(), disruption.spec.id) != fired_.end();
+  }
+  update_teams();
+  update_carried();
+  return {};
+}
+
+}  // namespace comuros::world

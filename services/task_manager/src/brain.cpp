@@ -111,7 +111,8 @@ Brain::Brain(const scenario::Scenario& scenario, BrainOptions options, Journal& 
       belief_(scenario),
       history_(options.history),
       planner_(scenario, options),
-      discovery_deadline_(std::chrono::steady_clock::now() + options.robot_discovery) {}
+      discovery_deadline_(std::chrono::steady_clock::now() + options.robot_discovery),
+      watchdog_(options.watchdog) {}
 
 bool Brain::hold(const journal::Record& accepted) {
   if (pending_.empty() && !waiting_for_robots()) return false;
@@ -254,6 +255,27 @@ void Brain::on_tick() {
   handle_pending_inputs();
   handle_due_failures(false);
   resend_unacknowledged();
+  check_watchdog();
+}
+
+void Brain::check_watchdog() {
+  bool changed = false;
+  for (const Watchdog::Change& change : watchdog_.check(mission_)) {
+    const Step* step = mission_.step(change.step_id);
+    if (step == nullptr) continue;
+    const std::string who = text::join(step->assignees, " + ");
+    if (change.stalled) {
+      say("Watchdog: step " + step->id + " (" + who + ": " + step->task + ") has shown no progress for " +
+              std::to_string(change.quiet.count() / 1000) + " s (deadline " +
+              std::to_string(watchdog_.deadline().count() / 1000) + " s). Please check on " + who +
+              " and tell me how to proceed (e.g. cancel the goal, or give the step to another robot).",
+          step->id);
+    } else {
+      say("Step " + step->id + " (" + who + ") is making progress again.", step->id);
+    }
+    changed = true;
+  }
+  if (changed) publish_plan("watchdog");
 }
 
 void Brain::resend_unacknowledged() {
@@ -391,6 +413,7 @@ void Brain::handle_due_failures(bool all) {
 void Brain::on_status(const TaskStatus& status) {
   if (!mission_.accepts_status(status.task_id(), status.robot(), status.state())) return;
   if (!record(status_record(status.task_id(), status.robot(), status.state(), status.detail()))) return;
+  watchdog_.on_status(status.task_id());
   const Step* step = mission_.step(status.task_id());
   if (status.state() == TASK_FAILED && step != nullptr) {
     const std::string what = "step " + step->id + " (" + status.robot() + ": " + step->task + ") failed: " + status.detail();
@@ -419,6 +442,7 @@ void Brain::on_status(const TaskStatus& status) {
 
 void Brain::on_robot_state(const RobotState& state) {
   belief_.on_robot_state(state);
+  watchdog_.on_robot_state(state, mission_);
   handle_pending_inputs();
   if (!state.available()) {
     robot_lost(state.robot(), "reports it is not available (mode " + state.mode() + ")");
@@ -513,6 +537,10 @@ void Brain::send(const Step& step, const std::string& robot) {
 
 void Brain::publish_plan(const std::string& message) {
   Plan plan = mission_.snapshot("mission", static_cast<uint32_t>(journal_.last_seq()), last_trigger_, message);
+  for (PlanStep& step : plan.steps()) {
+    const std::string flag = watchdog_.flag(step.id());
+    if (!flag.empty()) step.detail(step.detail().empty() ? flag : flag + "; " + step.detail());
+  }
   plan.stamp(wall_now_s());
   ports_.publish(plan);
 }

@@ -447,3 +447,72 @@ TEST_F(Fixture, TextProfileReadsTheOriginalFormat) {
 
 }  // namespace
 }  // namespace comuros::task_manager
+
+namespace comuros::task_manager {
+namespace {
+
+RobotState waffle_at(double x) {
+  RobotState state;
+  state.robot("waffle");
+  state.type("waffle");
+  Pose2D pose;
+  pose.x(x);
+  state.pose(pose);
+  state.mode("busy");
+  state.available(true);
+  return state;
+}
+
+std::string last_detail(const ScriptedPorts& ports, const std::string& step) {
+  for (const PlanStep& s : ports.plans.back().steps())
+    if (s.id() == step) return s.detail();
+  return "";
+}
+
+TEST_F(Fixture, WatchdogFlagsAStepWithoutProgressAndClearsItWhenTheRobotMoves) {
+  BrainOptions options;
+  options.watchdog = std::chrono::milliseconds(60);
+  start(options);
+  ports.replies.push_back(plan_json("new1", "independent", {step_json("s1", "task", {"waffle"}, "go to bottle", {}, "new1")}));
+  say("c1", "waffle go to the bottle");
+  status("t1", "waffle", TASK_IN_PROGRESS);
+  brain->on_tick();
+  brain->on_robot_state(waffle_at(0.5));  // moving: progress
+  std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  brain->on_tick();
+  EXPECT_FALSE(ports.said("Watchdog")) << ports.chat_dump();
+  std::this_thread::sleep_for(std::chrono::milliseconds(120));
+  brain->on_robot_state(waffle_at(0.5));  // the same state again: no progress
+  brain->on_tick();
+  ASSERT_TRUE(ports.said("Watchdog: step t1 (waffle: go to bottle) has shown no progress")) << ports.chat_dump();
+  EXPECT_TRUE(ports.said("tell me how to proceed")) << ports.chat_dump();
+  EXPECT_NE(last_detail(ports, "t1").find("stalled: no progress"), std::string::npos) << last_detail(ports, "t1");
+  const auto said_before = ports.chats.size();
+  brain->on_tick();
+  EXPECT_EQ(ports.chats.size(), said_before) << "flagged once, not on every tick";
+  brain->on_robot_state(waffle_at(0.8));
+  brain->on_tick();
+  EXPECT_TRUE(ports.said("Step t1 (waffle) is making progress again")) << ports.chat_dump();
+  EXPECT_EQ(last_detail(ports, "t1").find("stalled"), std::string::npos) << last_detail(ports, "t1");
+}
+
+TEST_F(Fixture, WatchdogIgnoresFinishedStepsAndCanBeTurnedOff) {
+  BrainOptions options;
+  options.watchdog = std::chrono::milliseconds(0);
+  start(options);
+  ports.replies.push_back(plan_json("new1", "independent", {step_json("s1", "task", {"waffle"}, "go to bottle", {}, "new1")}));
+  say("c1", "waffle go to the bottle");
+  status("t1", "waffle", TASK_IN_PROGRESS);
+  std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  brain->on_tick();
+  EXPECT_FALSE(ports.said("Watchdog")) << "off";
+  options.watchdog = std::chrono::milliseconds(20);
+  start(options);  // the same journal: the step is still in progress
+  status("t1", "waffle", TASK_COMPLETED);
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  brain->on_tick();
+  EXPECT_FALSE(ports.said("Watchdog")) << ports.chat_dump();
+}
+
+}  // namespace
+}  // namespace comuros::task_manager

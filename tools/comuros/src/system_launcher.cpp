@@ -23,7 +23,10 @@ Status start_system(process::ProcessGroup& group, const scenario::Scenario& scen
   const std::string scenario_file =
       (scenario.directory / "scenario.json").string() + (scenario.variant.empty() ? "" : "#" + scenario.variant);
   std::vector<process::ChildSpec> specs;
-  specs.push_back({"world-sim", bin / "comuros-world-sim", {"--scenario", scenario_file}, options.env});
+  // The world's snapshot, like the journal, lives with this run's logs: a restarted world continues this run.
+  specs.push_back({"world-sim", bin / "comuros-world-sim",
+                   {"--scenario", scenario_file, "--snapshot", (group.log_dir() / "world.snapshot").string()},
+                   options.env});
   std::vector<std::string> gateway_args;
   if (!options.llm_spec.empty()) gateway_args = {"--llm", options.llm_spec};
   specs.push_back({"llm-gateway", bin / "comuros-llm-gateway", gateway_args, options.env});

@@ -15,6 +15,7 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <functional>
@@ -67,9 +68,15 @@ class Requester {
     return true;
   }
 
+  // True while a replier is matched both ways.
+  bool service_matched() const { return writer_.matched_readers() > 0 && reader_.matched_writers() > 0; }
+
   // Sends `request` (its header is filled in here) and waits for the reply.
-  // Thread-safe: concurrent calls wait independently.
-  Expected<Rep> call(Req request, std::chrono::milliseconds timeout) {
+  // Thread-safe: concurrent calls wait independently. `give_up`, when given
+  // and set, ends the wait early (kCancelled) and stops any re-sending: a
+  // caller that has abandoned a request must not have it re-sent to a
+  // replier that appears later.
+  Expected<Rep> call(Req request, std::chrono::milliseconds timeout, const std::atomic<bool>* give_up = nullptr) {
     const auto until = std::chrono::steady_clock::now() + timeout;
     const auto remaining = [&] {
       return std::chrono::duration_cast<std::chrono::milliseconds>(until - std::chrono::steady_clock::now());
@@ -94,8 +101,10 @@ class Requester {
     }
     std::unique_lock<std::mutex> lock(mutex_);
     const auto answered = [&] { return pending_.at(request_id).has_value(); };
-    while (!answered() && std::chrono::steady_clock::now() < until) {
+    const auto abandoned = [&] { return give_up != nullptr && give_up->load(); };
+    while (!answered() && !abandoned() && std::chrono::steady_clock::now() < until) {
       replied_.wait_until(lock, std::min(until, std::chrono::steady_clock::now() + options_.poll_interval), answered);
+      if (abandoned()) break;
       if (answered() || !options_.resend_on_new_replier) continue;
       lock.unlock();
       if (watch.changed(writer_.matched_readers(), reader_.matched_writers(), options_.resend_max)) {
@@ -105,6 +114,9 @@ class Requester {
     }
     std::optional<Rep> reply = std::move(pending_.at(request_id));
     pending_.erase(request_id);
+    if (!reply && abandoned()) {
+      return make_error(ErrorCode::kCancelled, "request on " + writer_.topic_name() + " abandoned by the caller");
+    }
     if (!reply) {
       std::string why;
       if (watch.lost_all && writer_.matched_readers() == 0) {

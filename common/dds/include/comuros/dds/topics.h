@@ -24,9 +24,11 @@ inline const TopicDef<TaskStatus> kTaskStatus{"comuros/task_status", QosOptions:
 inline const TopicDef<RobotState> kRobotState{"comuros/robot_state", QosOptions::state(3000ms)};
 inline const TopicDef<ServiceStatus> kServiceStatus{"comuros/services", QosOptions::state(3000ms)};
 
-// Events.
-inline const TopicDef<RawEvent> kRawEvent{"comuros/event/raw", QosOptions::command(256)};
-inline const TopicDef<ClassifiedEvent> kClassifiedEvent{"comuros/event/classified", QosOptions::command(256)};
+// Events. Transient-local with a bounded history: a classifier (or task
+// manager) that restarts gets the recent events it missed while it was down
+// from the writers that are still alive; both drop repeats by event id.
+inline const TopicDef<RawEvent> kRawEvent{"comuros/event/raw", QosOptions::history(64)};
+inline const TopicDef<ClassifiedEvent> kClassifiedEvent{"comuros/event/classified", QosOptions::history(64)};
 
 // LLM gateway (request/reply).
 inline const TopicDef<LlmRequest> kLlmRequest{"comuros/llm/request", QosOptions::command(256)};

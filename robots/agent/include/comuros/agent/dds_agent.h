@@ -22,6 +22,9 @@ struct DdsAgentOptions {
   std::chrono::milliseconds driver_timeout{120000};   // one primitive
   std::chrono::milliseconds driver_discovery{5000};   // waiting for a driver to be matched
   std::chrono::milliseconds cancel_grace{10000};      // after a cancel, how long to wait for the driver's result
+  // A running primitive fails when no driver has been matched this long (on
+  // top of the DDS lease, ~2 s, that notices a killed driver).
+  std::chrono::milliseconds driver_lost_grace{500};
 };
 
 // LlmPort over comuros/llm/request|reply, route robot_code.

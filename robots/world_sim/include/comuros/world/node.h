@@ -3,6 +3,9 @@
 // comuros-world-sim is this node plus a Service; tests run it in-process.
 #pragma once
 
+#include <chrono>
+#include <filesystem>
+
 #include <atomic>
 #include <memory>
 #include <mutex>
@@ -16,11 +19,17 @@
 namespace comuros::world {
 
 inline constexpr double kStepSeconds = 0.05;  // simulated
+inline constexpr std::chrono::milliseconds kSnapshotPeriod{100};  // wall time
 
 class WorldNode {
  public:
   // time_scale > 0: simulated seconds per wall second.
-  WorldNode(dds::Participant& participant, const scenario::Scenario& scenario, double time_scale);
+  // `snapshot` non-empty: the world starts from that file when it exists
+  // (a restart) and keeps it up to date (snapshot_file.h) every
+  // kSnapshotPeriod; throws ConfigError when the file is unreadable or of
+  // another world.
+  WorldNode(dds::Participant& participant, const scenario::Scenario& scenario, double time_scale,
+            std::filesystem::path snapshot = {});
   ~WorldNode();  // stops the loop, ends running operations with "world simulation stopping"
   WorldNode(const WorldNode&) = delete;
   WorldNode& operator=(const WorldNode&) = delete;
@@ -39,6 +48,7 @@ class WorldNode {
   void deliver_finished(std::unique_lock<std::mutex>& lock);
 
   double time_scale_;
+  std::filesystem::path snapshot_file_;
   std::mutex mutex_;
   World world_;
   std::unique_ptr<Impl> impl_;

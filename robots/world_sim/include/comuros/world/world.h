@@ -7,6 +7,8 @@
 // the caller can answer requests outside its lock.
 #pragma once
 
+#include "comuros/expected.h"
+
 #include <functional>
 #include <map>
 #include <optional>
@@ -120,6 +122,21 @@ class World {
   std::vector<std::string> take_notes();
   // Ids of the disruptions that have fired so far.
   const std::vector<std::string>& fired_disruptions() const { return fired_; }
+
+  // What a restarted world simulation needs to continue where it was: every
+  // entity, the simulated time and the disruptions that have fired (so none
+  // fires twice). Running operations are not part of it: their requesters
+  // re-send them to the restarted world (request_reply.h).
+  struct Snapshot {
+    std::string world;
+    double sim_time = 0.0;
+    std::vector<Entity> entities;
+    std::vector<std::string> fired;
+  };
+  Snapshot snapshot() const;
+  // Puts robots and objects where the snapshot has them; entities the
+  // scenario does not have are ignored. Error: the snapshot is of another world.
+  Status restore(const Snapshot& snapshot);
 
  private:
   enum class Activity { kNone, kMoving, kPosture, kPick, kPlace, kPush };

@@ -42,6 +42,7 @@
 #include "comuros/task_manager/mission.h"
 #include "comuros/task_manager/plan_reader.h"
 #include "comuros/task_manager/prompt.h"
+#include "comuros/task_manager/watchdog.h"
 
 namespace comuros::task_manager {
 
@@ -67,6 +68,10 @@ struct BrainOptions {
   // waits this long for it; failures and an event arriving meanwhile are
   // replanned together, once, from the fresher belief.
   std::chrono::milliseconds failure_settle{1500};
+  // A step IN_PROGRESS with no sign of progress (status, a change in its
+  // robots' state) for this long is flagged in the chat and the plan and the
+  // user is asked for help (watchdog.h). 0 = off.
+  std::chrono::milliseconds watchdog{60000};
 };
 
 class BrainPorts {
@@ -122,7 +127,7 @@ class Brain {
   void on_robot_gone(const std::string& robot);
   void on_chat(const ChatMessage& message);
   // Called periodically by the service: ends a wait for robot states that ran
-  // out and re-sends assignments no robot has acknowledged yet.
+  // out, re-sends assignments no robot has acknowledged yet and runs the watchdog.
   void on_tick();
 
   const Mission& mission() const { return mission_; }
@@ -141,6 +146,7 @@ class Brain {
   bool waiting_for_robots() const;  // some robot never reported and the discovery wait is not over
   std::vector<std::string> unreported_robots() const;
   void resend_unacknowledged();
+  void check_watchdog();
 
   void handle_command(const journal::Command& command);
   void handle_event(const journal::Event& event);
@@ -185,6 +191,7 @@ class Brain {
     std::chrono::steady_clock::time_point due;
   };
   std::vector<SettlingFailure> settling_;
+  Watchdog watchdog_;
   uint64_t chat_seq_ = 0;
   bool replaying_ = false;
 };
