@@ -11,11 +11,14 @@
 
 #include <signal.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <iostream>
 #include <random>
 
-#include "demo_run.h"
 #include "comuros/dds/writer.h"
+#include "comuros/scenario/scenario.h"
+#include "demo_run.h"
 
 namespace comuros::testing {
 
@@ -165,7 +168,7 @@ class CrashRun {
     std::lock_guard<std::mutex> lock(mutex_);
     return status_log_[step + "/" + robot];
   }
-  // Any status of `robot` in `state`, from the `from`-th status on.
+  // Whether `robot` reported `state` for any step.
   bool robot_reported(const std::string& robot, TaskState state) {
     std::lock_guard<std::mutex> lock(mutex_);
     for (const auto& [key, states] : status_log_)

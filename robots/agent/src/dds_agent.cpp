@@ -101,9 +101,20 @@ struct PendingCall {
 
 }  // namespace
 
+void DdsDriverPort::on_driver_state(bool alive) { driver_present_ = alive; }
+
 PrimitiveResult DdsDriverPort::execute(const DriverCall& call, const std::atomic<bool>& cancel) {
   if (!requester_.wait_for_service(options_.driver_discovery)) {
     return {false, "no driver is reachable on " + std::string(topics::kDriverGoal.name), {}};
+  }
+  // A driver that went away may be restarting: give it the discovery time to come back.
+  const auto discovery_until = std::chrono::steady_clock::now() + options_.driver_discovery;
+  while (!driver_present_.load() && std::chrono::steady_clock::now() < discovery_until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (!driver_present_.load()) {
+    return {false, "the driver of " + robot_ + " is gone (no " + std::string(topics::kDriverState.name) +
+                       " from it within " + std::to_string(options_.driver_discovery.count()) + " ms)", {}};
   }
   DriverGoal goal;
   goal.robot(robot_);
@@ -140,11 +151,12 @@ PrimitiveResult DdsDriverPort::execute(const DriverCall& call, const std::atomic
     }
     if (cancel.load() && !cancelled_at) cancelled_at = now;
     if (cancelled_at && now - *cancelled_at > options_.cancel_grace) break;
-    // A killed driver is unmatched once its DDS lease runs out. Its goal has
-    // died with it: fail the primitive now instead of waiting for the
-    // driver timeout, and never re-send it to a restarted driver (which would
-    // run it again behind the task manager's back).
-    if (requester_.service_matched()) {
+    // A killed driver's DriverState loses liveliness (every robot's driver
+    // shares the goal topic, so the topic's matches cannot tell). Its goal has
+    // died with it: fail the primitive now instead of waiting for the driver
+    // timeout, and never re-send it to a restarted driver (which would run it
+    // again behind the task manager's back).
+    if (driver_present_.load()) {
       unmatched_since.reset();
     } else {
       if (!unmatched_since) unmatched_since = now;
@@ -161,8 +173,8 @@ PrimitiveResult DdsDriverPort::execute(const DriverCall& call, const std::atomic
     abandoned_.push_back(std::move(caller));
     if (driver_lost) {
       spdlog::warn("{}: driver lost during {} ({})", robot_, call.primitive, call.goal_id);
-      return {false, "failed: the driver of " + robot_ + " went away during " + call.primitive +
-                         " (no driver matched on " + std::string(topics::kDriverGoal.name) + "); the goal is abandoned", {}};
+      return {false, "failed: the driver of " + robot_ + " went away during " + call.primitive + " (its " +
+                         std::string(topics::kDriverState.name) + " lost liveliness); the goal is abandoned", {}};
     }
     return {false, "cancelled; the driver did not confirm within " +
                        std::to_string(options_.cancel_grace.count()) + " ms", {}};
@@ -220,9 +232,17 @@ DdsAgent::DdsAgent(dds::Participant& participant, AgentConfig config, DdsAgentOp
     : llm_(participant, config.robot.name, options.code_timeout),
       driver_(participant, config.robot.name, options),
       outputs_(participant) {
+  const std::string robot = config.robot.name;
   core_ = std::make_unique<AgentCore>(std::move(config), llm_, driver_, outputs_);
   driver_states_ = std::make_unique<dds::Reader<DriverState>>(
-      participant, topics::kDriverState, [this](const DriverState& state) { core_->on_driver_state(state); });
+      participant, topics::kDriverState,
+      [this, robot](const DriverState& state) {
+        if (state.robot() == robot) driver_.on_driver_state(true);
+        core_->on_driver_state(state);
+      },
+      [this, robot](const DriverState& key, dds::InstanceGone) {
+        if (key.robot() == robot) driver_.on_driver_state(false);
+      });
   assignments_ = std::make_unique<dds::Reader<TaskAssignment>>(
       participant, topics::kTaskAssignment,
       [this](const TaskAssignment& assignment) { core_->on_assignment(assignment); });

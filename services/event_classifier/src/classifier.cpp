@@ -59,16 +59,21 @@ json classifier_messages(const json& context) {
 }
 
 EventClassifier::EventClassifier(dds::Participant& participant, const scenario::Scenario& scenario,
-                                 BurstFilterOptions filter_options)
+                                 BurstFilterOptions filter_options, std::chrono::milliseconds plan_wait)
     : scenario_(scenario),
       filter_(filter_options),
+      plan_wait_until_(std::chrono::steady_clock::now() + plan_wait),
       classified_writer_(participant, topics::kClassifiedEvent),
       chat_writer_(participant, topics::kChat),
       llm_(participant, topics::kLlmRequest, topics::kLlmReply, "event-classifier"),
       plan_reader_(participant, topics::kPlan,
                    [this](const Plan& plan) {
-                     std::lock_guard<std::mutex> lock(mutex_);
-                     if (plan.revision() >= latest_plan_.revision()) latest_plan_ = plan;
+                     {
+                       std::lock_guard<std::mutex> lock(mutex_);
+                       if (plan.revision() >= latest_plan_.revision()) latest_plan_ = plan;
+                       have_plan_ = true;
+                     }
+                     plan_arrived_.notify_all();
                    }),
       raw_reader_(participant, topics::kRawEvent, [this](const RawEvent& event) { on_raw(event); }) {}
 
@@ -122,6 +127,10 @@ json EventClassifier::context(const RawEvent& event) {
 }
 
 void EventClassifier::classify(const RawEvent& event) {
+  {
+    std::unique_lock<std::mutex> lock(mutex_);
+    plan_arrived_.wait_until(lock, plan_wait_until_, [&] { return have_plan_; });
+  }
   const json ctx = context(event);
   LlmRequest request;
   request.route("classifier");

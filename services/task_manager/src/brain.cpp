@@ -446,9 +446,27 @@ void Brain::on_robot_state(const RobotState& state) {
   handle_pending_inputs();
   if (!state.available()) {
     robot_lost(state.robot(), "reports it is not available (mode " + state.mode() + ")");
-  } else {
-    lost_.erase(state.robot());
+  } else if (lost_.erase(state.robot()) > 0) {
+    robot_back(state.robot());
   }
+}
+
+void Brain::robot_back(const std::string& robot) {
+  // The replan while it was gone may have failed goals only it can do: look at them again.
+  std::vector<std::string> failed;
+  for (const Goal& goal : mission_.goals()) {
+    if (!goal.infeasible && mission_.goal_state(goal.id) == TASK_FAILED) failed.push_back(goal.id);
+  }
+  if (failed.empty()) return;
+  journal::Record trigger;
+  trigger.mutable_trigger()->set_id(unique_id("back"));
+  trigger.mutable_trigger()->set_kind("robot_back");
+  trigger.mutable_trigger()->set_robot(robot);
+  trigger.mutable_trigger()->set_text("robot " + robot + " is back and available again");
+  say("Robot " + robot + " is back; replanning the failed goal(s) " + text::join(failed, ", ") + ".", "");
+  if (record(trigger)) handle_trigger(trigger.trigger());
+  publish_plan("robot " + robot + " back");
+  dispatch();
 }
 
 void Brain::on_robot_gone(const std::string& robot) {

@@ -2,7 +2,7 @@
 # driver in-process), world + drivers on DDS, and `comuros robot run` in-process.
 add_executable(test_world test_world_model.cpp test_world_kinds.cpp test_perception.cpp test_driver_kinds.cpp
                           test_driver_dds.cpp test_robot_run.cpp test_world_teams.cpp test_formation.cpp
-                          test_driver_formation.cpp test_disaster_kinds.cpp test_vision_check.cpp)
+                          test_driver_formation.cpp test_disaster_kinds.cpp test_vision_check.cpp test_world_snapshot.cpp)
 target_include_directories(test_world PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(test_world PRIVATE comuros_world comuros_world_node comuros_driver_sim comuros_local_run comuros_testing
                       GTest::gtest_main)

@@ -22,8 +22,8 @@ struct DdsAgentOptions {
   std::chrono::milliseconds driver_timeout{120000};   // one primitive
   std::chrono::milliseconds driver_discovery{5000};   // waiting for a driver to be matched
   std::chrono::milliseconds cancel_grace{10000};      // after a cancel, how long to wait for the driver's result
-  // A running primitive fails when no driver has been matched this long (on
-  // top of the DDS lease, ~2 s, that notices a killed driver).
+  // A running primitive fails when the robot's DriverState has been gone this
+  // long (on top of its liveliness lease, 3 s, that notices a killed driver).
   std::chrono::milliseconds driver_lost_grace{500};
 };
 
@@ -45,9 +45,12 @@ class DdsDriverPort : public DriverPort {
   ~DdsDriverPort() override;  // joins calls abandoned after a cancel
   PrimitiveResult execute(const DriverCall& call, const std::atomic<bool>& cancel) override;
   void cancel(const std::string& goal_id, const std::string& reason) override;
+  // The robot's DriverState: alive (a sample) or gone (liveliness lost, e.g. the driver was killed).
+  void on_driver_state(bool alive);
 
  private:
   std::string robot_;
+  std::atomic<bool> driver_present_{true};  // until its DriverState says otherwise
   DdsAgentOptions options_;
   dds::Requester<DriverGoal, DriverResult> requester_;
   dds::Writer<DriverCancel> cancel_writer_;

@@ -3,6 +3,9 @@
 // the gateway's classifier route, given the active goals, robots and world.
 #pragma once
 
+#include <chrono>
+#include <condition_variable>
+
 #include <memory>
 #include <mutex>
 
@@ -30,8 +33,13 @@ nlohmann::json classifier_messages(const nlohmann::json& context);
 
 class EventClassifier {
  public:
+  // A freshly (re)started classifier may get the raw events it missed from
+  // their writers' history before it has the task manager's plan: it waits
+  // at most `plan_wait` for a first plan, so they are judged against the
+  // active goals and not against an empty mission.
   EventClassifier(dds::Participant& participant, const scenario::Scenario& scenario,
-                  BurstFilterOptions filter_options = {});
+                  BurstFilterOptions filter_options = {},
+                  std::chrono::milliseconds plan_wait = std::chrono::milliseconds(3000));
 
  private:
   void on_raw(const RawEvent& event);
@@ -42,6 +50,9 @@ class EventClassifier {
   std::mutex mutex_;
   BurstFilter filter_;
   Plan latest_plan_;
+  bool have_plan_ = false;
+  std::condition_variable plan_arrived_;
+  std::chrono::steady_clock::time_point plan_wait_until_;
   uint64_t chat_seq_ = 0;
 
   dds::Writer<ClassifiedEvent> classified_writer_;

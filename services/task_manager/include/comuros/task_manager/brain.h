@@ -13,7 +13,8 @@
 // Replanning triggers: relevant events, user commands (interrupts, changed
 // intentions), a step reported FAILED (at most `max_failure_replans` times per
 // goal), a robot lost (liveliness or available=false) while it has unfinished
-// steps. Irrelevant events change nothing and the chat says so.
+// steps, and that robot back while goals are FAILED. Irrelevant events change
+// nothing and the chat says so.
 #pragma once
 
 #include <chrono>
@@ -159,6 +160,7 @@ class Brain {
   void dispatch();
   void send(const Step& step, const std::string& robot);
   void robot_lost(const std::string& robot, const std::string& why);
+  void robot_back(const std::string& robot);  // a lost robot reports again: replan failed goals
   void finish(const std::string& input_id);
 
   void publish_plan(const std::string& message);
