@@ -9,6 +9,7 @@
 // on DDS; the seed is printed (COMUROS_CRASH_SEED=S reproduces a run).
 #pragma once
 
+#include <gtest/gtest.h>
 #include <signal.h>
 
 #include <algorithm>
@@ -63,6 +64,7 @@ class CrashRun {
   }
   ~CrashRun() {
     group_.stop();
+    if (::testing::Test::HasFailure()) keep_ = true;
     status_.reset();
     services_.reset();
     chat_.reset();

@@ -94,7 +94,11 @@ void AgentCore::on_assignment(const TaskAssignment& assignment) {
 void AgentCore::on_driver_state(const DriverState& state) {
   if (state.robot() != config_.robot.name) return;
   std::lock_guard<std::mutex> lock(state_mutex_);
-  if (driver_state_ && same_state(*driver_state_, state)) return;
+  // An unchanged state is passed on at most once a second: the steady
+  // stream is how the task manager and the driver tell this agent is alive
+  // (a killed process's DDS instances do not always end on this stack).
+  const auto now = std::chrono::steady_clock::now();
+  if (driver_state_ && same_state(*driver_state_, state) && now - last_published_ < std::chrono::seconds(1)) return;
   driver_state_ = state;
   publish_robot_state_locked();
 }
@@ -122,6 +126,7 @@ void AgentCore::publish_robot_state_locked() {
   state.current_task(offline_ ? "" : current_task_);
   state.available(!offline_);
   state.stamp(wall_now_s());
+  last_published_ = std::chrono::steady_clock::now();
   outputs_.robot_state(state);
 }
 

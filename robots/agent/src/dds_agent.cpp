@@ -101,7 +101,17 @@ struct PendingCall {
 
 }  // namespace
 
-void DdsDriverPort::on_driver_state(bool alive) { driver_present_ = alive; }
+void DdsDriverPort::on_driver_state(bool alive) {
+  if (alive) last_state_ns_ = std::chrono::steady_clock::now().time_since_epoch().count();
+  driver_present_ = alive;
+}
+
+// Gone (liveliness) or silent: drivers write their state at least once a
+// second, and a killed process's instances do not reliably end here.
+bool DdsDriverPort::driver_alive() const {
+  const auto last = std::chrono::steady_clock::time_point(std::chrono::steady_clock::duration(last_state_ns_.load()));
+  return driver_present_.load() && std::chrono::steady_clock::now() - last < options_.driver_silence;
+}
 
 PrimitiveResult DdsDriverPort::execute(const DriverCall& call, const std::atomic<bool>& cancel) {
   if (!requester_.wait_for_service(options_.driver_discovery)) {
@@ -109,10 +119,10 @@ PrimitiveResult DdsDriverPort::execute(const DriverCall& call, const std::atomic
   }
   // A driver that went away may be restarting: give it the discovery time to come back.
   const auto discovery_until = std::chrono::steady_clock::now() + options_.driver_discovery;
-  while (!driver_present_.load() && std::chrono::steady_clock::now() < discovery_until) {
+  while (!driver_alive() && std::chrono::steady_clock::now() < discovery_until) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  if (!driver_present_.load()) {
+  if (!driver_alive()) {
     return {false, "the driver of " + robot_ + " is gone (no " + std::string(topics::kDriverState.name) +
                        " from it within " + std::to_string(options_.driver_discovery.count()) + " ms)", {}};
   }
@@ -156,7 +166,7 @@ PrimitiveResult DdsDriverPort::execute(const DriverCall& call, const std::atomic
     // died with it: fail the primitive now instead of waiting for the driver
     // timeout, and never re-send it to a restarted driver (which would run it
     // again behind the task manager's back).
-    if (driver_present_.load()) {
+    if (driver_alive()) {
       unmatched_since.reset();
     } else {
       if (!unmatched_since) unmatched_since = now;
@@ -173,8 +183,8 @@ PrimitiveResult DdsDriverPort::execute(const DriverCall& call, const std::atomic
     abandoned_.push_back(std::move(caller));
     if (driver_lost) {
       spdlog::warn("{}: driver lost during {} ({})", robot_, call.primitive, call.goal_id);
-      return {false, "failed: the driver of " + robot_ + " went away during " + call.primitive + " (its " +
-                         std::string(topics::kDriverState.name) + " lost liveliness); the goal is abandoned", {}};
+      return {false, "failed: the driver of " + robot_ + " went away during " + call.primitive + " (no " +
+                         std::string(topics::kDriverState.name) + " from it); the goal is abandoned", {}};
     }
     return {false, "cancelled; the driver did not confirm within " +
                        std::to_string(options_.cancel_grace.count()) + " ms", {}};

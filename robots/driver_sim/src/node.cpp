@@ -1,5 +1,6 @@
 #include "comuros/driver_sim/node.h"
 
+#include <atomic>
 #include <condition_variable>
 #include <mutex>
 #include <optional>
@@ -144,12 +145,16 @@ struct DriverNode::Impl {
     // result any more and the task manager replans the robot's work: stop the
     // running goal instead of finishing it behind everyone's back. The
     // returning agent reads the real state from comuros/driver/state.
+    // Gone: the instance ended, or silent for kAgentSilence (agents pass the
+    // state on at least once a second; a killed process's instances do not
+    // reliably end on this DDS stack), checked by the state thread.
     agent_reader = std::make_unique<dds::Reader<RobotState>>(
-        participant, topics::kRobotState, [](const RobotState&) {},
+        participant, topics::kRobotState,
+        [this](const RobotState& state) {
+          if (state.robot() == robot) last_agent_ns = std::chrono::steady_clock::now().time_since_epoch().count();
+        },
         [this](const RobotState& key, dds::InstanceGone) {
-          if (key.robot() != robot) return;
-          spdlog::warn("{}: its agent is gone; stopping the running goal", robot);
-          driver->cancel("", "the robot's agent is gone");
+          if (key.robot() == robot) agent_gone("its robot_state instance ended");
         });
     goal_replier = std::make_unique<GoalReplier>(participant, topics::kDriverGoal, topics::kDriverResult,
                                                  [this](const DriverGoal& goal, GoalReplier::Reply reply) {
@@ -223,9 +228,23 @@ struct DriverNode::Impl {
           }
         }
       }
+      check_agent();
       lock.lock();
       stop_signal.wait_for(lock, 100ms, [&] { return stopping; });
     }
+  }
+
+  void agent_gone(const std::string& why) {
+    if (driver->running_goal().empty()) return;
+    spdlog::warn("{}: its agent is gone ({}); stopping the running goal", robot, why);
+    driver->cancel("", "the robot's agent is gone");
+  }
+
+  void check_agent() {
+    const auto last = std::chrono::steady_clock::time_point(std::chrono::steady_clock::duration(last_agent_ns.load()));
+    const bool silent = last_agent_ns.load() != 0 && std::chrono::steady_clock::now() - last > kAgentSilence;
+    if (silent && !agent_silent) agent_gone("no robot_state from it for " + std::to_string(kAgentSilence.count()) + " ms");
+    agent_silent = silent;
   }
 
   void stop_states() {
@@ -264,6 +283,9 @@ struct DriverNode::Impl {
   bool stopping = false;
   double battery_level = 1.0;
   bool shut_down = false;
+  static constexpr std::chrono::milliseconds kAgentSilence{4000};
+  std::atomic<int64_t> last_agent_ns{0};  // steady clock of its agent's last RobotState; 0: none yet
+  bool agent_silent = false;              // state thread only
   std::thread state_thread;
 
   std::unique_ptr<dds::Reader<WorldState>> world_reader;

@@ -471,7 +471,7 @@ void Brain::robot_back(const std::string& robot) {
 
 void Brain::on_robot_gone(const std::string& robot) {
   belief_.on_robot_gone(robot);
-  robot_lost(robot, "is lost (no liveliness on comuros/robot_state)");
+  robot_lost(robot, "is lost (its comuros/robot_state ended or went silent)");
 }
 
 void Brain::robot_lost(const std::string& robot, const std::string& why) {

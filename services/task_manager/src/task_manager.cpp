@@ -21,7 +21,14 @@ TaskManager::TaskManager(dds::Participant& participant, const scenario::Scenario
   chat_reader_ = std::make_unique<dds::Reader<ChatMessage>>(participant, topics::kChat,
                                                             [this](const ChatMessage& m) { enqueue(m); });
   robot_reader_ = std::make_unique<dds::Reader<RobotState>>(
-      participant, topics::kRobotState, [this](const RobotState& s) { enqueue(s); },
+      participant, topics::kRobotState,
+      [this](const RobotState& s) {
+        {
+          std::lock_guard<std::mutex> lock(queue_mutex_);
+          last_robot_state_[s.robot()] = std::chrono::steady_clock::now();
+        }
+        enqueue(s);
+      },
       [this](const RobotState& key, dds::InstanceGone) { enqueue(RobotGone{key.robot()}); });
   status_reader_ = std::make_unique<dds::Reader<TaskStatus>>(participant, topics::kTaskStatus,
                                                              [this](const TaskStatus& s) { enqueue(s); });
@@ -67,7 +74,12 @@ void TaskManager::run() {
   history_replier_ = std::make_unique<dds::Replier<ChatHistoryRequest, ChatHistoryReply>>(
       participant_, topics::kChatHistoryRequest, topics::kChatHistoryReply,
       [this](const ChatHistoryRequest& request, auto reply) { serve_chat_history(request, std::move(reply)); });
+  auto next_silence_check = std::chrono::steady_clock::now();
   while (true) {
+    if (std::chrono::steady_clock::now() >= next_silence_check) {
+      check_silent_robots();
+      next_silence_check = std::chrono::steady_clock::now() + std::chrono::milliseconds(250);
+    }
     Input input;
     {
       std::unique_lock<std::mutex> lock(queue_mutex_);
@@ -93,6 +105,26 @@ void TaskManager::run() {
           else brain_.on_chat(item);
         },
         input);
+  }
+}
+
+void TaskManager::check_silent_robots() {
+  if (options_.robot_silence.count() <= 0) return;
+  std::vector<std::string> went_silent;
+  {
+    std::lock_guard<std::mutex> lock(queue_mutex_);
+    const auto now = std::chrono::steady_clock::now();
+    for (const auto& [robot, last] : last_robot_state_) {
+      if (now - last < options_.robot_silence) {
+        silent_robots_.erase(robot);
+      } else if (silent_robots_.insert(robot).second) {
+        went_silent.push_back(robot);
+      }
+    }
+  }
+  for (const std::string& robot : went_silent) {
+    spdlog::warn("no robot state from {} for {} ms: lost", robot, options_.robot_silence.count());
+    brain_.on_robot_gone(robot);
   }
 }
 

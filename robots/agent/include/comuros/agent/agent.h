@@ -104,6 +104,7 @@ class AgentCore {
 
   std::mutex state_mutex_;
   std::optional<DriverState> driver_state_;
+  std::chrono::steady_clock::time_point last_published_{};  // of the RobotState
   std::string mode_ = "idle";
   std::string current_task_;
   bool offline_ = false;

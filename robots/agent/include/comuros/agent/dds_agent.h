@@ -22,9 +22,11 @@ struct DdsAgentOptions {
   std::chrono::milliseconds driver_timeout{120000};   // one primitive
   std::chrono::milliseconds driver_discovery{5000};   // waiting for a driver to be matched
   std::chrono::milliseconds cancel_grace{10000};      // after a cancel, how long to wait for the driver's result
-  // A running primitive fails when the robot's DriverState has been gone this
-  // long (on top of its liveliness lease, 3 s, that notices a killed driver).
+  // A running primitive fails when the robot's DriverState has been gone or
+  // silent (driver_silence) for this long.
   std::chrono::milliseconds driver_lost_grace{500};
+  // Drivers write their state at least once a second: silent this long = gone.
+  std::chrono::milliseconds driver_silence{2500};
 };
 
 // LlmPort over comuros/llm/request|reply, route robot_code.
@@ -50,7 +52,10 @@ class DdsDriverPort : public DriverPort {
 
  private:
   std::string robot_;
+  bool driver_alive() const;
   std::atomic<bool> driver_present_{true};  // until its DriverState says otherwise
+  // Steady clock of its last DriverState (start: now, so a driver has time to report).
+  std::atomic<int64_t> last_state_ns_{std::chrono::steady_clock::now().time_since_epoch().count()};
   DdsAgentOptions options_;
   dds::Requester<DriverGoal, DriverResult> requester_;
   dds::Writer<DriverCancel> cancel_writer_;

@@ -7,6 +7,8 @@
 #include <condition_variable>
 #include <deque>
 #include <functional>
+#include <map>
+#include <set>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -26,6 +28,10 @@ namespace comuros::task_manager {
 struct TaskManagerOptions {
   BrainOptions brain;
   std::chrono::milliseconds agent_discovery{5000};  // wait for agents before re-sending recovered work
+  // Agents pass their robot's state on at least once a second; a robot silent
+  // this long is lost (as if its instance had lost liveliness: a killed
+  // process's instances do not reliably end on this DDS stack).
+  std::chrono::milliseconds robot_silence{4000};
 };
 
 class TaskManager final : private BrainPorts {
@@ -43,6 +49,7 @@ class TaskManager final : private BrainPorts {
   using Input = std::variant<UserCommand, ClassifiedEvent, TaskStatus, RobotState, RobotGone, ChatMessage>;
 
   void enqueue(Input input);
+  void check_silent_robots();  // brain thread
   void run();
   void serve_chat_history(const ChatHistoryRequest& request, std::function<void(ChatHistoryReply)> reply) const;
 
@@ -65,6 +72,8 @@ class TaskManager final : private BrainPorts {
   std::condition_variable queue_ready_;
   std::deque<Input> queue_;
   bool stopping_ = false;
+  std::map<std::string, std::chrono::steady_clock::time_point> last_robot_state_;  // under queue_mutex_
+  std::set<std::string> silent_robots_;                                           // brain thread
   std::thread thread_;
   dds::Participant& participant_;
   // Made by the brain thread once the journal is replayed, so no client gets a partial history.
