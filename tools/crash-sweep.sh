@@ -28,7 +28,10 @@ for ((i = 0; i < runs; i++)); do
   if out="$("$bin" --gtest_filter="$filter" 2>&1)"; then passed=$((passed + 1)); result=pass; else result=FAIL; fi
   line="$(grep -m1 '\[crash\] figures:' <<<"$out" || echo "[crash] figures: (none: the test stopped before the kill)")"
   echo "run $((i + 1))/$runs $result ${line#\[crash\] figures: }"
-  if [[ $result == FAIL ]]; then grep -E '\[crash\] (seed|logs kept)' <<<"$out" | sed 's/^/    /'; fi
+  if [[ $result == FAIL ]]; then
+    grep -E '\[crash\] (seed|logs kept)' <<<"$out" | sed 's/^/    /'
+    grep -A4 'Failure$' <<<"$out" | grep -v '^[0-9]* ' | head -20 | sed 's/^/    /'
+  fi
 done
 echo "$process: $passed of $runs runs passed"
 [[ $passed -eq $runs ]]

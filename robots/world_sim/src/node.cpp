@@ -111,7 +111,13 @@ WorldNode::~WorldNode() {
 void WorldNode::deliver_finished(std::unique_lock<std::mutex>& lock) {
   auto finished = world_.take_finished();
   auto notes = world_.take_notes();
+  // An operation's effect is in the snapshot before its requester hears it is done.
+  std::optional<World::Snapshot> snapshot;
+  if (!snapshot_file_.empty() && !finished.empty()) snapshot = world_.snapshot();
   lock.unlock();
+  if (snapshot) {
+    if (Status saved = save_snapshot(snapshot_file_, *snapshot); !saved) spdlog::warn("{}", saved.error().message);
+  }
   for (const std::string& note : notes) spdlog::info("{}", note);
   for (auto& [done, result] : finished) done(result);
   lock.lock();
