@@ -109,7 +109,9 @@ void DdsDriverPort::on_driver_state(bool alive) {
 // Gone (liveliness) or silent: drivers write their state at least once a
 // second, and a killed process's instances do not reliably end here.
 bool DdsDriverPort::driver_alive() const {
-  const auto last = std::chrono::steady_clock::time_point(std::chrono::steady_clock::duration(last_state_ns_.load()));
+  const int64_t last_ns = last_state_ns_.load();
+  if (last_ns == 0) return driver_present_.load();  // no state yet: silence says nothing
+  const auto last = std::chrono::steady_clock::time_point(std::chrono::steady_clock::duration(last_ns));
   return driver_present_.load() && std::chrono::steady_clock::now() - last < options_.driver_silence;
 }
 

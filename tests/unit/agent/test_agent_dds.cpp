@@ -2,8 +2,10 @@
 // driver answer through Repliers; the test plays the task manager.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <map>
 #include <mutex>
+#include <thread>
 
 #include "comuros/agent/dds_agent.h"
 #include "comuros/testing/isolation.h"
@@ -128,6 +130,23 @@ TEST(AgentOverDds, RunsAnAssignmentAndHonoursAStop) {
   state.battery(0.9);
   ASSERT_TRUE(driver_states.write(state));
   ASSERT_TRUE(eventually([&] { return robot_states.load() > 0; }, 10s));
+  // Like a real driver, the fake one writes its state at least once a second
+  // (an agent takes 2.5 s of silence as its driver gone).
+  std::atomic<bool> driver_stopping{false};
+  std::thread heartbeat([&] {
+    while (!driver_stopping) {
+      (void)driver_states.write(state);
+      std::this_thread::sleep_for(200ms);
+    }
+  });
+  struct JoinHeartbeat {
+    std::atomic<bool>& stopping;
+    std::thread& thread;
+    ~JoinHeartbeat() {
+      stopping = true;
+      thread.join();
+    }
+  } join_heartbeat{driver_stopping, heartbeat};
 
   TaskAssignment first;
   first.robot("waffle");

@@ -54,8 +54,7 @@ class DdsDriverPort : public DriverPort {
   std::string robot_;
   bool driver_alive() const;
   std::atomic<bool> driver_present_{true};  // until its DriverState says otherwise
-  // Steady clock of its last DriverState (start: now, so a driver has time to report).
-  std::atomic<int64_t> last_state_ns_{std::chrono::steady_clock::now().time_since_epoch().count()};
+  std::atomic<int64_t> last_state_ns_{0};  // steady clock of its last DriverState; 0: none yet
   DdsAgentOptions options_;
   dds::Requester<DriverGoal, DriverResult> requester_;
   dds::Writer<DriverCancel> cancel_writer_;
