@@ -81,6 +81,8 @@ services:
       - ${COMUROS_SCENARIO:-hardware_experiment}
       - --journal
       - ${COMUROS_STATE_DIR:-/tmp/comuros-state}/task-manager-${COMUROS_PARTITION:-default}.journal
+      - --watchdog
+      - ${COMUROS_WATCHDOG_S:-60}
     environment: *comuros-environment
     depends_on: [llm-gateway, event-classifier, world-sim]
 

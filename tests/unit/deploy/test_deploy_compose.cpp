@@ -81,6 +81,9 @@ TEST(DeployCompose, DdsSettingsComeFromTheEnvironmentWithDefaults) {
   }
   EXPECT_TRUE(has_argument_pair(*lab.find("world-sim"), "--scenario", "other"));
   EXPECT_TRUE(has_argument_pair(*lab.find("task-manager"), "--journal", "/state/task-manager-lab.journal"));
+  EXPECT_TRUE(has_argument_pair(*lab.find("world-sim"), "--snapshot", "/state/world-lab.snapshot"))
+      << "a restarted world continues from its snapshot";
+  EXPECT_TRUE(has_argument_pair(*lab.find("task-manager"), "--watchdog", "60"));
   EXPECT_TRUE(defaults.warnings.empty()) << "every variable has a default: " << defaults.warnings.front();
 }
 
