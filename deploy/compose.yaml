@@ -45,7 +45,14 @@ x-comuros-environment: &comuros-environment
 services:
   world-sim:
     <<: *comuros-service
-    command: ["comuros-world-sim", "--scenario", "${COMUROS_SCENARIO:-hardware_experiment}"]
+    # Like the journal, the world's snapshot outlives restarts (a restarted
+    # world continues where it was); one per partition.
+    command:
+      - comuros-world-sim
+      - --scenario
+      - ${COMUROS_SCENARIO:-hardware_experiment}
+      - --snapshot
+      - ${COMUROS_STATE_DIR:-/tmp/comuros-state}/world-${COMUROS_PARTITION:-default}.snapshot
     environment: *comuros-environment
 
   llm-gateway:
@@ -74,6 +81,8 @@ services:
       - ${COMUROS_SCENARIO:-hardware_experiment}
       - --journal
       - ${COMUROS_STATE_DIR:-/tmp/comuros-state}/task-manager-${COMUROS_PARTITION:-default}.journal
+      - --watchdog
+      - ${COMUROS_WATCHDOG_S:-60}
     environment: *comuros-environment
     depends_on: [llm-gateway, event-classifier, world-sim]
 

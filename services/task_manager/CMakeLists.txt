@@ -14,6 +14,7 @@ add_library(comuros_task_manager
   src/plan_verifier.cpp
   src/input_checks.cpp
   src/belief.cpp
+  src/watchdog.cpp
   src/history.cpp
   src/chat_log.cpp
   src/prompt.cpp

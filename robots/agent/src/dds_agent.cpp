@@ -96,13 +96,37 @@ struct PendingCall {
   std::mutex mutex;
   std::condition_variable done;
   std::optional<Expected<DriverResult>> reply;
+  std::atomic<bool> give_up{false};  // the call is abandoned: stop waiting and re-sending
 };
 
 }  // namespace
 
+void DdsDriverPort::on_driver_state(bool alive) {
+  if (alive) last_state_ns_ = std::chrono::steady_clock::now().time_since_epoch().count();
+  driver_present_ = alive;
+}
+
+// Gone (liveliness) or silent: drivers write their state at least once a
+// second, and a killed process's instances do not reliably end here.
+bool DdsDriverPort::driver_alive() const {
+  const int64_t last_ns = last_state_ns_.load();
+  if (last_ns == 0) return driver_present_.load();  // no state yet: silence says nothing
+  const auto last = std::chrono::steady_clock::time_point(std::chrono::steady_clock::duration(last_ns));
+  return driver_present_.load() && std::chrono::steady_clock::now() - last < options_.driver_silence;
+}
+
 PrimitiveResult DdsDriverPort::execute(const DriverCall& call, const std::atomic<bool>& cancel) {
   if (!requester_.wait_for_service(options_.driver_discovery)) {
     return {false, "no driver is reachable on " + std::string(topics::kDriverGoal.name), {}};
+  }
+  // A driver that went away may be restarting: give it the discovery time to come back.
+  const auto discovery_until = std::chrono::steady_clock::now() + options_.driver_discovery;
+  while (!driver_alive() && std::chrono::steady_clock::now() < discovery_until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (!driver_alive()) {
+    return {false, "the driver of " + robot_ + " is gone (no " + std::string(topics::kDriverState.name) +
+                       " from it within " + std::to_string(options_.driver_discovery.count()) + " ms)", {}};
   }
   DriverGoal goal;
   goal.robot(robot_);
@@ -117,13 +141,15 @@ PrimitiveResult DdsDriverPort::execute(const DriverCall& call, const std::atomic
   // driver's full timeout: after a cancel the driver gets `cancel_grace` to answer.
   auto pending = std::make_shared<PendingCall>();
   std::thread caller([this, goal, pending] {
-    auto reply = requester_.call(goal, options_.driver_timeout);
+    auto reply = requester_.call(goal, options_.driver_timeout, &pending->give_up);
     std::lock_guard<std::mutex> lock(pending->mutex);
     pending->reply.emplace(std::move(reply));
     pending->done.notify_all();
   });
   std::unique_lock<std::mutex> lock(pending->mutex);
   std::optional<std::chrono::steady_clock::time_point> cancelled_at;
+  std::optional<std::chrono::steady_clock::time_point> unmatched_since;
+  bool driver_lost = false;
   while (!pending->reply) {
     pending->done.wait_for(lock, std::chrono::milliseconds(20));
     if (pending->reply) break;
@@ -137,11 +163,31 @@ PrimitiveResult DdsDriverPort::execute(const DriverCall& call, const std::atomic
     }
     if (cancel.load() && !cancelled_at) cancelled_at = now;
     if (cancelled_at && now - *cancelled_at > options_.cancel_grace) break;
+    // A killed driver's DriverState loses liveliness (every robot's driver
+    // shares the goal topic, so the topic's matches cannot tell). Its goal has
+    // died with it: fail the primitive now instead of waiting for the driver
+    // timeout, and never re-send it to a restarted driver (which would run it
+    // again behind the task manager's back).
+    if (driver_alive()) {
+      unmatched_since.reset();
+    } else {
+      if (!unmatched_since) unmatched_since = now;
+      if (now - *unmatched_since >= options_.driver_lost_grace) {
+        driver_lost = true;
+        break;
+      }
+    }
   }
   if (!pending->reply) {
+    pending->give_up = true;
     lock.unlock();
     std::lock_guard<std::mutex> abandoned(abandoned_mutex_);
     abandoned_.push_back(std::move(caller));
+    if (driver_lost) {
+      spdlog::warn("{}: driver lost during {} ({})", robot_, call.primitive, call.goal_id);
+      return {false, "failed: the driver of " + robot_ + " went away during " + call.primitive + " (no " +
+                         std::string(topics::kDriverState.name) + " from it); the goal is abandoned", {}};
+    }
     return {false, "cancelled; the driver did not confirm within " +
                        std::to_string(options_.cancel_grace.count()) + " ms", {}};
   }
@@ -198,9 +244,17 @@ DdsAgent::DdsAgent(dds::Participant& participant, AgentConfig config, DdsAgentOp
     : llm_(participant, config.robot.name, options.code_timeout),
       driver_(participant, config.robot.name, options),
       outputs_(participant) {
+  const std::string robot = config.robot.name;
   core_ = std::make_unique<AgentCore>(std::move(config), llm_, driver_, outputs_);
   driver_states_ = std::make_unique<dds::Reader<DriverState>>(
-      participant, topics::kDriverState, [this](const DriverState& state) { core_->on_driver_state(state); });
+      participant, topics::kDriverState,
+      [this, robot](const DriverState& state) {
+        if (state.robot() == robot) driver_.on_driver_state(true);
+        core_->on_driver_state(state);
+      },
+      [this, robot](const DriverState& key, dds::InstanceGone) {
+        if (key.robot() == robot) driver_.on_driver_state(false);
+      });
   assignments_ = std::make_unique<dds::Reader<TaskAssignment>>(
       participant, topics::kTaskAssignment,
       [this](const TaskAssignment& assignment) { core_->on_assignment(assignment); });

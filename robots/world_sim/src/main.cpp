@@ -1,4 +1,5 @@
-// comuros-world-sim --scenario SPEC: the simulated world of one scenario.
+// comuros-world-sim --scenario SPEC [--snapshot FILE] [--idle-state-s S]: the simulated world of one scenario.
+// --snapshot: start from FILE when it exists (a restart after a crash) and keep it up to date.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -15,13 +16,14 @@
 namespace {
 
 constexpr const char* kUsage =
-    "usage: comuros-world-sim --scenario SPEC [--idle-state-s S]\n"
+    "usage: comuros-world-sim --scenario SPEC [--snapshot FILE] [--idle-state-s S]\n"
     "  --scenario      scenario folder, scenario.json or name\n"
+    "  --snapshot      where the world keeps its state across restarts\n"
     "  --idle-state-s  wall seconds between world states while nothing happens (default 1; 0.01 to 60)";
 
 int body(int argc, char** argv) {
   using namespace comuros;
-  auto args = service::Args::parse(argc, argv, {"scenario", "idle-state-s"});
+  auto args = service::Args::parse(argc, argv, {"scenario", "snapshot", "idle-state-s"});
   if (!args) throw ConfigError(args.error().message + "\n" + kUsage);
   if (!args->has("scenario")) throw ConfigError(std::string("--scenario is required\n") + kUsage);
   auto loaded = scenario::load(args->get("scenario"));
@@ -39,7 +41,7 @@ int body(int argc, char** argv) {
     throw ConfigError("--idle-state-s " + args->get("idle-state-s") + ": must be between 0.01 and 60 s\n" + kUsage);
   }
   service::Service svc("world-sim", "world-sim");
-  world::WorldNode node(svc.participant(), *loaded, scale,
+  world::WorldNode node(svc.participant(), *loaded, scale, args->get("snapshot", ""),
                         std::chrono::milliseconds(static_cast<int64_t>(idle_state_s * 1000.0)));
   spdlog::info("world {} running: {} robots, {} objects, time scale {}", loaded->name, loaded->robots.size(),
                loaded->objects.size(), scale);

@@ -2,13 +2,16 @@
 
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include <spdlog/spdlog.h>
 
 #include "comuros/dds/request_reply.h"
 #include "comuros/dds/topics.h"
 #include "comuros/dds/writer.h"
+#include "comuros/errors.h"
 #include "comuros/world/local_world.h"
+#include "comuros/world/snapshot_file.h"
 
 namespace comuros::world {
 
@@ -57,9 +60,25 @@ struct WorldNode::Impl {
 };
 
 WorldNode::WorldNode(dds::Participant& participant, const scenario::Scenario& scenario, double time_scale,
-                     std::chrono::milliseconds idle_state_period)
-    : time_scale_(time_scale), idle_state_period_(idle_state_period), world_(scenario) {
+                     std::filesystem::path snapshot, std::chrono::milliseconds idle_state_period)
+    : time_scale_(time_scale),
+      idle_state_period_(idle_state_period),
+      snapshot_file_(std::move(snapshot)),
+      world_(scenario) {
   if (!(time_scale_ > 0.0)) time_scale_ = 1.0;
+  if (!snapshot_file_.empty()) {
+    std::error_code ignored;  // a missing folder is reported by the first save
+    if (snapshot_file_.has_parent_path()) std::filesystem::create_directories(snapshot_file_.parent_path(), ignored);
+    auto loaded = load_snapshot(snapshot_file_);
+    if (!loaded) throw ConfigError(loaded.error().message);
+    if (*loaded) {
+      if (Status restored = world_.restore(**loaded); !restored) {
+        throw ConfigError(restored.error().message + " (" + snapshot_file_.string() + "; delete it to start afresh)");
+      }
+      spdlog::warn("world {} restarted from its snapshot {} (t={} s)", world_.name(), snapshot_file_.string(),
+                   format_m(world_.sim_time()));
+    }
+  }
   impl_ = std::make_unique<Impl>(participant, *this);
   thread_ = std::thread([this] { loop(); });
 }
@@ -79,7 +98,13 @@ WorldNode::~WorldNode() {
 void WorldNode::deliver_finished(std::unique_lock<std::mutex>& lock) {
   auto finished = world_.take_finished();
   auto notes = world_.take_notes();
+  // An operation's effect is in the snapshot before its requester hears it is done.
+  std::optional<World::Snapshot> snapshot;
+  if (!snapshot_file_.empty() && !finished.empty()) snapshot = world_.snapshot();
   lock.unlock();
+  if (snapshot) {
+    if (Status saved = save_snapshot(snapshot_file_, *snapshot); !saved) spdlog::warn("{}", saved.error().message);
+  }
   for (const std::string& note : notes) spdlog::info("{}", note);
   for (auto& [done, result] : finished) done(result);
   lock.lock();
@@ -93,9 +118,11 @@ void WorldNode::loop() {
   const auto period = std::chrono::duration_cast<clock::duration>(
       std::chrono::duration<double>(step_wall_s * steps_per_tick));
   auto next = clock::now();
+  auto next_snapshot = next;
   std::vector<EntityState> last_written;
   auto last_write = clock::time_point{};
   while (!stopping_) {
+    std::optional<World::Snapshot> snapshot;
     {
       std::unique_lock<std::mutex> lock(mutex_);
       for (int i = 0; i < steps_per_tick; ++i) world_.step(kStepSeconds);
@@ -118,8 +145,16 @@ void WorldNode::loop() {
           last_write = now;
           commanded_ = false;
         }
+        // Saved with the states, so an idle world does not rewrite its file every 100 ms.
+        if (!snapshot_file_.empty() && now >= next_snapshot) {
+          snapshot = world_.snapshot();
+          next_snapshot = now + kSnapshotPeriod;
+        }
       }
       deliver_finished(lock);
+    }
+    if (snapshot) {
+      if (Status saved = save_snapshot(snapshot_file_, *snapshot); !saved) spdlog::warn("{}", saved.error().message);
     }
     next += period;
     const auto now = clock::now();

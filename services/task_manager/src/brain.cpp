@@ -134,7 +134,8 @@ Brain::Brain(const scenario::Scenario& scenario, BrainOptions options, Journal& 
       belief_(scenario),
       history_(options.history),
       planner_(scenario, options),
-      discovery_deadline_(std::chrono::steady_clock::now() + options.robot_discovery) {}
+      discovery_deadline_(std::chrono::steady_clock::now() + options.robot_discovery),
+      watchdog_(options.watchdog) {}
 
 bool Brain::hold(const journal::Record& accepted) {
   if (pending_.empty() && !waiting_for_robots()) return false;
@@ -277,6 +278,27 @@ void Brain::on_tick() {
   handle_pending_inputs();
   handle_due_failures(false);
   resend_unacknowledged();
+  check_watchdog();
+}
+
+void Brain::check_watchdog() {
+  bool changed = false;
+  for (const Watchdog::Change& change : watchdog_.check(mission_)) {
+    const Step* step = mission_.step(change.step_id);
+    if (step == nullptr) continue;
+    const std::string who = text::join(step->assignees, " + ");
+    if (change.stalled) {
+      say("Watchdog: step " + step->id + " (" + who + ": " + step->task + ") has shown no progress for " +
+              std::to_string(change.quiet.count() / 1000) + " s (deadline " +
+              std::to_string(watchdog_.deadline().count() / 1000) + " s). Please check on " + who +
+              " and tell me how to proceed (e.g. cancel the goal, or give the step to another robot).",
+          step->id);
+    } else {
+      say("Step " + step->id + " (" + who + ") is making progress again.", step->id);
+    }
+    changed = true;
+  }
+  if (changed) publish_plan("watchdog");
 }
 
 void Brain::resend_unacknowledged() {
@@ -430,6 +452,7 @@ void Brain::on_status(const TaskStatus& status) {
   }
   if (!mission_.accepts_status(status.task_id(), status.robot(), status.state())) return;
   if (!record(status_record(status.task_id(), status.robot(), status.state(), status.detail()))) return;
+  watchdog_.on_status(status.task_id());
   const Step* step = mission_.step(status.task_id());
   if (status.state() == TASK_FAILED && step != nullptr) {
     const std::string what = "step " + step->id + " (" + status.robot() + ": " + step->task + ") failed: " + status.detail();
@@ -462,17 +485,36 @@ void Brain::on_robot_state(const RobotState& state) {
     return;
   }
   belief_.on_robot_state(state);
+  watchdog_.on_robot_state(state, mission_);
   handle_pending_inputs();
   if (!state.available()) {
     robot_lost(state.robot(), "reports it is not available (mode " + state.mode() + ")");
-  } else {
-    lost_.erase(state.robot());
+  } else if (lost_.erase(state.robot()) > 0) {
+    robot_back(state.robot());
   }
+}
+
+void Brain::robot_back(const std::string& robot) {
+  // The replan while it was gone may have failed goals only it can do: look at them again.
+  std::vector<std::string> failed;
+  for (const Goal& goal : mission_.goals()) {
+    if (!goal.infeasible && mission_.goal_state(goal.id) == TASK_FAILED) failed.push_back(goal.id);
+  }
+  if (failed.empty()) return;
+  journal::Record trigger;
+  trigger.mutable_trigger()->set_id(unique_id("back"));
+  trigger.mutable_trigger()->set_kind("robot_back");
+  trigger.mutable_trigger()->set_robot(robot);
+  trigger.mutable_trigger()->set_text("robot " + robot + " is back and available again");
+  say("Robot " + robot + " is back; replanning the failed goal(s) " + text::join(failed, ", ") + ".", "");
+  if (record(trigger)) handle_trigger(trigger.trigger());
+  publish_plan("robot " + robot + " back");
+  dispatch();
 }
 
 void Brain::on_robot_gone(const std::string& robot) {
   belief_.on_robot_gone(robot);
-  robot_lost(robot, "is lost (its agent dropped off DDS: no writer of comuros/robot_state left after the lease)");
+  robot_lost(robot, "is lost (its agent dropped off DDS or went silent: no comuros/robot_state from it within the lease)");
 }
 
 void Brain::robot_lost(const std::string& robot, const std::string& why) {
@@ -575,6 +617,10 @@ void Brain::publish_plan(const std::string& message) {
     if (waiting == replanning.end() || goal.state() != TASK_FAILED) continue;
     goal.state(TASK_IN_PROGRESS);
     goal.reason("step " + waiting->second + " failed; replanning");
+  }
+  for (PlanStep& step : plan.steps()) {
+    const std::string flag = watchdog_.flag(step.id());
+    if (!flag.empty()) step.detail(step.detail().empty() ? flag : flag + "; " + step.detail());
   }
   plan.stamp(wall_now_s());
   ports_.publish(plan);

@@ -30,6 +30,10 @@ TaskManager::TaskManager(dds::Participant& participant, const scenario::Scenario
       [this](const RobotState& s, const GuidPrefixBytes& writer) {
         if (!speaks_for(writer, s.robot(), "robot_state")) return;
         if (gone_robots_.erase(s.robot()) > 0) spdlog::info("robot {} is back on comuros/robot_state", s.robot());
+        {
+          std::lock_guard<std::mutex> lock(queue_mutex_);
+          last_robot_state_[s.robot()] = std::chrono::steady_clock::now();
+        }
         enqueue(s);
       },
       [this](const RobotState& key, dds::InstanceGone why) {
@@ -95,7 +99,12 @@ void TaskManager::run() {
   history_replier_ = std::make_unique<dds::Replier<ChatHistoryRequest, ChatHistoryReply>>(
       participant_, topics::kChatHistoryRequest, topics::kChatHistoryReply,
       [this](const ChatHistoryRequest& request, auto reply) { serve_chat_history(request, std::move(reply)); });
+  auto next_silence_check = std::chrono::steady_clock::now();
   while (true) {
+    if (std::chrono::steady_clock::now() >= next_silence_check) {
+      check_silent_robots();
+      next_silence_check = std::chrono::steady_clock::now() + std::chrono::milliseconds(250);
+    }
     Input input;
     {
       std::unique_lock<std::mutex> lock(queue_mutex_);
@@ -121,6 +130,26 @@ void TaskManager::run() {
           else brain_.on_chat(item);
         },
         input);
+  }
+}
+
+void TaskManager::check_silent_robots() {
+  if (options_.robot_silence.count() <= 0) return;
+  std::vector<std::string> went_silent;
+  {
+    std::lock_guard<std::mutex> lock(queue_mutex_);
+    const auto now = std::chrono::steady_clock::now();
+    for (const auto& [robot, last] : last_robot_state_) {
+      if (now - last < options_.robot_silence) {
+        silent_robots_.erase(robot);
+      } else if (silent_robots_.insert(robot).second) {
+        went_silent.push_back(robot);
+      }
+    }
+  }
+  for (const std::string& robot : went_silent) {
+    spdlog::warn("no robot state from {} for {} ms: lost", robot, options_.robot_silence.count());
+    brain_.on_robot_gone(robot);
   }
 }
 

@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <filesystem>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -18,14 +19,21 @@
 namespace comuros::world {
 
 inline constexpr double kStepSeconds = 0.05;  // simulated
+inline constexpr std::chrono::milliseconds kSnapshotPeriod{100};  // wall time
 
 class WorldNode {
  public:
-  // time_scale > 0: simulated seconds per wall second. While no robot acts,
-  // no command arrived and nothing changed, the state (every driver reads all
-  // of it) is written only every `idle_state_period` of wall time: an idle
-  // team then costs its drivers nothing. The state still carries the sim time.
+  // time_scale > 0: simulated seconds per wall second.
+  // `snapshot` non-empty: the world starts from that file when it exists
+  // (a restart) and keeps it up to date (snapshot_file.h) every
+  // kSnapshotPeriod; throws ConfigError when the file is unreadable or of
+  // another world.
+  // While no robot acts, no command arrived and nothing changed, the state
+  // (every driver reads all of it) is written only every `idle_state_period`
+  // of wall time: an idle team then costs its drivers nothing. The state
+  // still carries the sim time.
   WorldNode(dds::Participant& participant, const scenario::Scenario& scenario, double time_scale,
+            std::filesystem::path snapshot = {},
             std::chrono::milliseconds idle_state_period = std::chrono::milliseconds(1000));
   ~WorldNode();  // stops the loop, ends running operations with "world simulation stopping"
   WorldNode(const WorldNode&) = delete;
@@ -46,6 +54,7 @@ class WorldNode {
 
   double time_scale_;
   std::chrono::milliseconds idle_state_period_;
+  std::filesystem::path snapshot_file_;
   std::mutex mutex_;
   bool commanded_ = false;  // a command arrived since the last state written (under mutex_)
   World world_;

@@ -13,7 +13,8 @@
 // Replanning triggers: relevant events, user commands (interrupts, changed
 // intentions), a step reported FAILED (at most `max_failure_replans` times per
 // goal), a robot lost (liveliness or available=false) while it has unfinished
-// steps. Irrelevant events change nothing and the chat says so.
+// steps, and that robot back while goals are FAILED. Irrelevant events change
+// nothing and the chat says so.
 #pragma once
 
 #include <chrono>
@@ -43,6 +44,7 @@
 #include "comuros/task_manager/mission.h"
 #include "comuros/task_manager/plan_reader.h"
 #include "comuros/task_manager/prompt.h"
+#include "comuros/task_manager/watchdog.h"
 
 namespace comuros::task_manager {
 
@@ -71,6 +73,10 @@ struct BrainOptions {
   // What commands, robot states and statuses from other participants may be
   // (input_checks.h): longer or malformed ones are refused or dropped.
   InputLimits input_limits;
+  // A step IN_PROGRESS with no sign of progress (status, a change in its
+  // robots' state) for this long is flagged in the chat and the plan and the
+  // user is asked for help (watchdog.h). 0 = off.
+  std::chrono::milliseconds watchdog{60000};
 };
 
 class BrainPorts {
@@ -136,7 +142,7 @@ class Brain {
   void on_robot_gone(const std::string& robot);
   void on_chat(const ChatMessage& message);
   // Called periodically by the service: ends a wait for robot states that ran
-  // out and re-sends assignments no robot has acknowledged yet.
+  // out, re-sends assignments no robot has acknowledged yet and runs the watchdog.
   void on_tick();
 
   const Mission& mission() const { return mission_; }
@@ -155,6 +161,7 @@ class Brain {
   bool waiting_for_robots() const;  // some robot never reported and the discovery wait is not over
   std::vector<std::string> unreported_robots() const;
   void resend_unacknowledged();
+  void check_watchdog();
 
   void handle_command(const journal::Command& command);
   void handle_event(const journal::Event& event);
@@ -167,6 +174,7 @@ class Brain {
   void dispatch();
   void send(const Step& step, const std::string& robot);
   void robot_lost(const std::string& robot, const std::string& why);
+  void robot_back(const std::string& robot);  // a lost robot reports again: replan failed goals
   void finish(const std::string& input_id);
 
   void publish_plan(const std::string& message);
@@ -200,6 +208,7 @@ class Brain {
     std::chrono::steady_clock::time_point due;
   };
   std::vector<SettlingFailure> settling_;
+  Watchdog watchdog_;
   uint64_t chat_seq_ = 0;
   bool replaying_ = false;
 };
