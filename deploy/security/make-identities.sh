@@ -190,9 +190,12 @@ while read -r robot; do
   make_identity "agent.$robot" \
     "robot_state task_status driver/goal driver/cancel chat llm/request services" \
     "task_assignment driver/feedback driver/result driver/state llm/reply services"
+  # A driver also plays its part in a formation (formation/state), asks the
+  # gateway's vision route (llm/request) and watches its agent's robot_state
+  # (it stops its goal when the agent has gone silent).
   make_identity "driver.$robot" \
-    "driver/feedback driver/result driver/state event/raw world/command services" \
-    "driver/goal driver/cancel world/state world/reply services"
+    "driver/feedback driver/result driver/state event/raw world/command formation/state llm/request services" \
+    "driver/goal driver/cancel world/state world/reply formation/state robot_state llm/reply services"
 done <<< "$robots"
 
 echo "$out: identities for task-manager llm-gateway event-classifier world-sim chat cli and agent/driver of:" $robots
