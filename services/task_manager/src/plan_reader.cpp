@@ -63,6 +63,10 @@ ReadPlan read_plan(const std::string& model_output, const PlanCheckInput& input)
   std::set<std::string> new_goal_ids;
   for (size_t i = 0; i < goals.size(); ++i) {
     const std::string where = "goals[" + std::to_string(i) + "]";
+    if (!goals[i].is_object()) {  // value() below would throw on a string or a list
+      problems.push_back(where + " must be an object with id, text, classification and steps");
+      continue;
+    }
     ProposedGoal goal;
     goal.id = text_field(goals[i], "id");
     goal.text = text_field(goals[i], "text");
@@ -86,6 +90,10 @@ ReadPlan read_plan(const std::string& model_output, const PlanCheckInput& input)
   std::map<std::string, size_t> step_index;
   for (size_t i = 0; i < steps.size(); ++i) {
     const std::string where = "steps[" + std::to_string(i) + "]";
+    if (!steps[i].is_object()) {
+      problems.push_back(where + " must be an object with id, kind, assignees, task and goal");
+      continue;
+    }
     ProposedStep step;
     step.id = text_field(steps[i], "id");
     const std::string kind = text_field(steps[i], "kind");
@@ -98,7 +106,7 @@ ReadPlan read_plan(const std::string& model_output, const PlanCheckInput& input)
     if (step_index.count(step.id) > 0 || input.existing_steps.count(step.id) > 0) {
       problems.push_back(where + ".id '" + step.id + "' is not unique");
     }
-    step_index[step.id] = i;
+    step_index[step.id] = out.plan.steps.size();  // its place in out.plan.steps (skipped entries leave none)
     if (kind == "task" || kind.empty()) step.kind = STEP_TASK;
     else if (kind == "stop") step.kind = STEP_STOP;
     else if (kind == "human") step.kind = STEP_HUMAN;

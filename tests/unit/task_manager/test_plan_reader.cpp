@@ -31,6 +31,21 @@ TEST(PlanReader, ReadsAValidPlanWithProseAroundIt) {
   EXPECT_EQ(read.plan.steps[0].assignees[0], "waffle");
 }
 
+TEST(PlanReader, GoalsAndStepsThatAreNotObjectsAreProblemsNotExceptions) {
+  // Found by the plan_validator fuzz target: value() on a list entry that is a string threw.
+  const std::string output =
+      R"({"goals": ["g", {"id": "g2", "text": "t", "classification": "independent", "steps": ["s1"]}],
+          "steps": [["x"], {"id": "s1", "kind": "task", "assignees": ["waffle"], "task": "go", "goal": "g2",
+                            "depends_on": []}], "message": "m"})";
+  const ReadPlan read = read_plan(output, hardware());
+  std::string all;
+  for (const auto& p : read.problems) all += p + "\n";
+  EXPECT_NE(all.find("goals[0] must be an object"), std::string::npos) << all;
+  EXPECT_NE(all.find("steps[0] must be an object"), std::string::npos) << all;
+  ASSERT_EQ(read.plan.steps.size(), 1u);
+  EXPECT_EQ(read.plan.steps[0].id, "s1");
+}
+
 TEST(PlanReader, RejectsUnknownRobotAndSubstringNames) {
   const std::string output = R"({"goals": [{"id": "new1", "text": "x", "classification": "independent", "reason": "", "steps": ["s1", "s2"]}],
    "steps": [{"id": "s1", "assignees": ["drone"], "task": "fly"}, {"id": "s2", "assignees": ["Waffle"], "task": "go"}], "message": ""})";
