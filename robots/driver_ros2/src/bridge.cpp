@@ -11,6 +11,7 @@
 #include <spdlog/spdlog.h>
 
 #include "comuros/clock.h"
+#include "comuros/dds/args.h"
 #include "comuros/dds/reader.h"
 #include "comuros/dds/request_reply.h"
 #include "comuros/dds/topics.h"
@@ -46,21 +47,8 @@ std::optional<std::pair<double, double>> parse_point(const std::string& raw) {
   return std::make_pair(x, y);
 }
 
-Arg number_arg(const std::string& name, double value) {
-  Arg a;
-  a.name(name);
-  a.kind(ARG_NUMBER);
-  a.number(value);
-  return a;
-}
-Arg point_arg(const std::string& name, double x, double y) {
-  Arg a;
-  a.name(name);
-  a.kind(ARG_POINT);
-  a.x(x);
-  a.y(y);
-  return a;
-}
+using dds::number_arg;
+using dds::point_arg;
 
 }  // namespace
 

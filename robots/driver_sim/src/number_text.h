@@ -4,9 +4,13 @@
 #include <cstdio>
 #include <string>
 
-#include "comuros/driver_sim/args.h"
+#include "comuros/dds/args.h"
 
 namespace comuros::driver_sim {
+
+using dds::number_arg;
+using dds::point_arg;
+using dds::string_arg;
 
 inline std::string fmt(double v) {
   char buffer[32];

@@ -12,16 +12,16 @@
 #include <thread>
 #include <vector>
 
-#include "comuros/driver_sim/args.h"
+#include "comuros/dds/args.h"
 #include "comuros/driver_sim/driver.h"
 #include "comuros/ids.h"
 #include "comuros/world/local_world.h"
 
 namespace comuros::testing {
 
-inline Arg point(const std::string& name, double x, double y) { return driver_sim::point_arg(name, x, y); }
-inline Arg text(const std::string& name, const std::string& value) { return driver_sim::string_arg(name, value); }
-inline Arg number(const std::string& name, double value) { return driver_sim::number_arg(name, value); }
+inline Arg point(const std::string& name, double x, double y) { return dds::point_arg(name, x, y); }
+inline Arg text(const std::string& name, const std::string& value) { return dds::string_arg(name, value); }
+inline Arg number(const std::string& name, double value) { return dds::number_arg(name, value); }
 
 class LocalPort : public driver_sim::WorldPort {
  public:

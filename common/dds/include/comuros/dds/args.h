@@ -1,11 +1,11 @@
-// Building the typed arguments of driver goals and results.
+// Building the typed arguments (Arg) of driver goals and results, for every driver.
 #pragma once
 
 #include <string>
 
 #include "comuros/dds/types.h"
 
-namespace comuros::driver_sim {
+namespace comuros::dds {
 
 inline Arg point_arg(const std::string& name, double x, double y) {
   Arg a;
@@ -30,4 +30,4 @@ inline Arg string_arg(const std::string& name, const std::string& v) {
   return a;
 }
 
-}  // namespace comuros::driver_sim
+}  // namespace comuros::dds
