@@ -7,7 +7,6 @@
 #include "comuros/clock.h"
 #include "comuros/dds/names.h"
 #include "comuros/dds/sample_checks.h"
-#include "comuros/ids.h"
 
 namespace comuros::event_classifier {
 
@@ -79,6 +78,8 @@ EventClassifier::EventClassifier(dds::Participant& participant, const scenario::
                      plan_arrived_.notify_all();
                    }),
       raw_reader_(participant, topics::kRawEvent, [this](const RawEvent& event) { on_raw(event); }) {}
+
+std::string event_chat_id(const RawEvent& event) { return "event-classifier/" + event.source() + "/" + event.id(); }
 
 Status check_raw_event(const RawEvent& event, const RawEventLimits& limits) {
   if (Status s = dds::check_text_field(event.id(), "event id", limits.max_name_bytes); !s) return s;
@@ -176,12 +177,13 @@ void EventClassifier::classify(const RawEvent& event) {
   classified.stamp(wall_now_s());
   classified.observations(event.observations());
   ChatMessage message;
-  message.id("event-classifier-" + std::to_string(++chat_seq_) + unique_id(""));
+  message.id(event_chat_id(event));
   message.stamp(wall_now_s());
   message.role(CHAT_EVENT);
   message.source(event.source());
   message.text(event.text() + (decision.relevant ? "  [relevant: " : "  [irrelevant: ") + decision.reason + "]");
   message.ref(event.id());
+  // The chat line first, so the conversation shows the event before the task manager's answer to it.
   if (Status written = chat_writer_.write(message); !written) spdlog::error("{}", written.error().message);
   if (Status written = classified_writer_.write(classified); !written) spdlog::error("{}", written.error().message);
 }

@@ -42,6 +42,13 @@ struct RawEventLimits {
 };
 Status check_raw_event(const RawEvent& event, const RawEventLimits& limits = {});
 
+// The chat message that shows an event's classification has an id made from
+// the event (not a counter): a restarted classifier re-classifies the events
+// still in their writers' history, and every chat reader (task manager, chat
+// views, observers) drops a message id it already holds, so the user sees
+// each event's classification once.
+std::string event_chat_id(const RawEvent& event);
+
 class EventClassifier {
  public:
   // A freshly (re)started classifier may get the raw events it missed from
@@ -64,7 +71,6 @@ class EventClassifier {
   bool have_plan_ = false;
   std::condition_variable plan_arrived_;
   std::chrono::steady_clock::time_point plan_wait_until_;
-  uint64_t chat_seq_ = 0;
 
   dds::Writer<ClassifiedEvent> classified_writer_;
   dds::Writer<ChatMessage> chat_writer_;
