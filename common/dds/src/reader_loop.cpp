@@ -32,8 +32,9 @@ void ReaderLoop::run() {
   // Samples that arrived before the thread started are drained first.
   drain_();
   while (!stopping_) {
-    // A bounded wait so a lost trigger can never hang shutdown.
-    waitset_.wait(active, eprosima::fastrtps::Duration_t(0, 200000000));
+    // No timeout: data, the stop and wake guard conditions are the only reasons
+    // to run, so an idle reader costs nothing (it used to poll 5 times a second).
+    waitset_.wait(active, eprosima::fastrtps::c_TimeInfinite);
     if (stopping_) break;
     wake_.set_trigger_value(false);
     drain_();

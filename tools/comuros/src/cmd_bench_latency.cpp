@@ -19,6 +19,7 @@
 // That happens once per mission, so each event run starts a fresh system.
 #include <condition_variable>
 #include <cstdio>
+#include <map>
 #include <mutex>
 
 #include "bench_processes.h"
@@ -75,7 +76,42 @@ class DriverTraffic {
         statuses_(participant, topics::kTaskStatus, [this](const TaskStatus& status) {
           if (status.state() == TASK_COMPLETED) add(completions_, status.robot());
         }),
-        raw_events_(participant, topics::kRawEvent, [this](const RawEvent& event) { add(raw_event_arrivals_, event.source()); }) {}
+        raw_events_(participant, topics::kRawEvent, [this](const RawEvent& event) { add(raw_event_arrivals_, event.source()); }),
+        llm_requests_(participant, topics::kLlmRequest,
+                      [this](const LlmRequest& request) {
+                        {
+                          std::lock_guard<std::mutex> lock(mutex_);
+                          route_of_[request.header().request_id()] = request.route();
+                        }
+                        add_stage("llm request " + request.route());
+                      }),
+        llm_replies_(participant, topics::kLlmReply,
+                     [this](const LlmReply& reply) {
+                       std::string route;
+                       {
+                         std::lock_guard<std::mutex> lock(mutex_);
+                         const auto found = route_of_.find(reply.header().request_id());
+                         route = found == route_of_.end() ? "?" : found->second;
+                       }
+                       add_stage("llm reply " + route);
+                     }),
+        assignments_(participant, topics::kTaskAssignment,
+                     [this](const TaskAssignment&) { add_stage("task assignment"); }) {}
+
+  // When each intermediate sample of the command path (`stages`, in order)
+  // first arrived here after `since`; a stage not seen ends the list.
+  std::vector<Clock::time_point> stage_arrivals(const std::vector<std::string>& stages, Clock::time_point since) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<Clock::time_point> found;
+    Clock::time_point after = since;
+    for (const std::string& stage : stages) {
+      const auto at = first_after(stage_arrivals_, stage, after);
+      if (!at) break;
+      found.push_back(*at);
+      after = *at;
+    }
+    return found;
+  }
 
   // The first raw event (from any source) that arrived after `since`.
   std::optional<Clock::time_point> wait_raw_event(Clock::time_point since, std::chrono::milliseconds timeout) {
@@ -113,6 +149,7 @@ class DriverTraffic {
     list.push_back({now, robot});
     changed_.notify_all();
   }
+  void add_stage(const std::string& stage) { add(stage_arrivals_, stage); }
   static std::optional<Clock::time_point> first_after(const std::vector<Arrival>& list, const std::string& robot,
                                                       Clock::time_point since) {
     for (const Arrival& arrival : list) {
@@ -124,11 +161,27 @@ class DriverTraffic {
   std::mutex mutex_;
   std::condition_variable changed_;
   std::vector<Arrival> goal_arrivals_, cancel_arrivals_, completions_, raw_event_arrivals_;
+  std::vector<Arrival> stage_arrivals_;  // `robot` holds the stage's name
+  std::map<std::string, std::string> route_of_;  // llm request id -> route
   dds::Reader<DriverGoal> goals_;
   dds::Reader<DriverCancel> cancels_;
   dds::Reader<TaskStatus> statuses_;
   dds::Reader<RawEvent> raw_events_;
+  dds::Reader<LlmRequest> llm_requests_;
+  dds::Reader<LlmReply> llm_replies_;
+  dds::Reader<TaskAssignment> assignments_;
 };
+
+// The command path's stages as seen from the bench (each arrival is also
+// when the next process got the sample, give or take the bench's own reader
+// thread): the time between two arrivals is the previous process's work
+// plus one hop.
+const std::vector<std::string> kCommandStages = {"llm request planner", "llm reply planner", "task assignment",
+                                                 "llm request robot_code", "llm reply robot_code"};
+const std::vector<std::string> kCommandStageNames = {
+    "task manager: command -> planner request", "gateway: planner request -> reply",
+    "task manager: planner reply -> assignment", "agent: assignment -> robot_code request",
+    "gateway: robot_code request -> reply", "agent: robot_code reply -> driver goal"};
 
 std::string verdict(const json& ratio) {
   if (!ratio["p50"].is_number()) return "not measured";
@@ -206,6 +259,7 @@ int bench_latency(int argc, char** argv) {
   };
   // Command path: waffle drives back and forth between two points 1 m apart.
   std::vector<double> command_ms;
+  std::vector<std::vector<double>> stage_ms(kCommandStageNames.size());
   for (int i = 0; i < *runs; ++i) {
     const std::string text = i % 2 == 0 ? "waffle go to (1.6, 1.2)" : "waffle go to (0.6, 1.2)";
     const auto start = Clock::now();
@@ -213,6 +267,12 @@ int bench_latency(int argc, char** argv) {
     auto goal = traffic.wait_goal("waffle", start, false, 20s);
     if (!goal) return fail("run " + std::to_string(i) + ": no driver goal for waffle within 20 s of '" + text + "'", group);
     command_ms.push_back(ms_between(start, *goal));
+    std::vector<Clock::time_point> marks = traffic.stage_arrivals(kCommandStages, start);
+    if (marks.size() == kCommandStages.size() && marks.back() <= *goal) {
+      marks.insert(marks.begin(), start);
+      marks.push_back(*goal);
+      for (std::size_t k = 0; k + 1 < marks.size(); ++k) stage_ms[k].push_back(ms_between(marks[k], marks[k + 1]));
+    }
     if (!traffic.wait_completed("waffle", *goal, 60s)) return fail("run " + std::to_string(i) + ": waffle did not complete '" + text + "'", group);
   }
 
@@ -292,6 +352,13 @@ int bench_latency(int argc, char** argv) {
                  {"event_ratio", event_ratio},
                  {"target_ratio_p50", 3.0}};
   if (!event_error.empty()) result["event_error"] = event_error;
+  json breakdown = json::array();
+  std::vector<bench::Summary> stage_summaries;
+  for (std::size_t k = 0; k < kCommandStageNames.size(); ++k) {
+    stage_summaries.push_back(bench::summarize(stage_ms[k]));
+    breakdown.push_back({{"stage", kCommandStageNames[k]}, {"ms", bench::to_json(stage_summaries.back())}});
+  }
+  result["command_stages"] = breakdown;
 
   bench::Table table({"measure", "p50 ms", "p99 ms", "iqr ms", "n", "hops", "ratio p50", "ratio p99"});
   auto row = [&](const std::string& name, const bench::Summary& s, const json* ratio) {
@@ -303,6 +370,7 @@ int bench_latency(int argc, char** argv) {
   row("raw DDS round trip", rtt, nullptr);
   row("raw DDS hop (rtt/2)", hop, nullptr);
   row("command -> first driver goal", command, &command_ratio);
+  for (std::size_t k = 0; k < kCommandStageNames.size(); ++k) row("  " + kCommandStageNames[k], stage_summaries[k], nullptr);
   row("event -> first driver command", event_first, &event_ratio);
   row("event -> first driver goal", event_goal, nullptr);
   std::string text = "pipeline latency, builtin model, journal sync " + journal_sync + "; " + bench::describe(machine) + "\n" + table.render() +
