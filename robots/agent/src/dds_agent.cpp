@@ -4,6 +4,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include "comuros/dds/names.h"
+
 namespace comuros::agent {
 
 ArgKind to_arg_kind(CallArg::Kind kind) {
@@ -80,17 +82,6 @@ DdsDriverPort::~DdsDriverPort() {
 }
 
 namespace {
-
-const char* code_name(DriverResultCode code) {
-  switch (code) {
-    case DRIVER_OK: return "ok";
-    case DRIVER_FAILED: return "failed";
-    case DRIVER_CANCELLED: return "cancelled";
-    case DRIVER_REJECTED: return "rejected";
-    case DRIVER_TIMEOUT: return "timed out";
-  }
-  return "unknown result";
-}
 
 struct PendingCall {
   std::mutex mutex;
@@ -199,7 +190,7 @@ PrimitiveResult DdsDriverPort::execute(const DriverCall& call, const std::atomic
   result.ok = reply->code() == DRIVER_OK;
   result.message = reply->message();
   if (!result.ok) {
-    const std::string code = code_name(reply->code());
+    const std::string code = comuros::to_string(reply->code());
     const std::string& said = reply->message();
     // Drivers often start their message with the code already ("cancelled: ...").
     result.message = said.empty() ? code : said.rfind(code, 0) == 0 ? said : code + ": " + said;

@@ -372,6 +372,14 @@ void Driver::set_progress(std::function<std::pair<double, std::string>()> fn) {
   progress_ = std::move(fn);
 }
 
+void Driver::set_timed_progress(double start, double duration, const std::string& label, double instant_fraction) {
+  set_progress([this, start, duration, label, instant_fraction] {
+    auto now = state();
+    const double elapsed = now ? now->sim_time() - start : 0.0;
+    return std::make_pair(duration > 0.0 ? elapsed / duration : instant_fraction, label);
+  });
+}
+
 DriverResult Driver::result(DriverResultCode code, std::string message, std::vector<Arg> values) const {
   DriverResult out;
   out.robot(robot_);
@@ -630,11 +638,7 @@ DriverResult Driver::posture(const std::string& wanted) {
                             : wanted == "standing" ? "standing up"
                             : wanted == "flying"   ? "taking off"
                                                    : "landing";
-  set_progress([this, start, duration, label] {
-    auto now = state();
-    const double elapsed = now ? now->sim_time() - start : 0.0;
-    return std::make_pair(duration > 0.0 ? elapsed / duration : 0.0, label);
-  });
+  set_timed_progress(start, duration, label, 0.0);
   WorldCommand command;
   command.op(WORLD_SET_POSTURE);
   command.posture(wanted);
@@ -737,11 +741,7 @@ DriverResult Driver::place(const std::string& object, const std::string& target)
   const double start = world_state->sim_time();
   const double duration = caps_.place_time_s;
   const std::string label = "placing " + object + " on " + target;
-  set_progress([this, start, duration, label] {
-    auto now = state();
-    const double elapsed = now ? now->sim_time() - start : 0.0;
-    return std::make_pair(duration > 0.0 ? elapsed / duration : 0.0, label);
-  });
+  set_timed_progress(start, duration, label, 0.0);
   WorldCommand command;
   command.op(WORLD_PLACE_ON);
   command.object(object);
@@ -904,11 +904,7 @@ DriverResult Driver::reach(const Target& target) {
   const double start = world_state->sim_time();
   const double duration = caps_.reach_time_s;
   const std::string label = "reaching to " + target.text();
-  set_progress([this, start, duration, label] {
-    auto now = state();
-    const double elapsed = now ? now->sim_time() - start : 0.0;
-    return std::make_pair(duration > 0.0 ? elapsed / duration : 1.0, label);
-  });
+  set_timed_progress(start, duration, label, 1.0);
   if (!wait_sim(duration)) {
     if (cancel_requested()) return cancelled_result();
     return result(DRIVER_TIMEOUT, "the world simulation stopped advancing while " + label, pose_values());

@@ -15,6 +15,18 @@ bool register_benchmark(const std::string& name, Benchmark benchmark) {
   return true;
 }
 
+int bench_usage_error(const std::string& name, const std::string& usage, const std::string& message) {
+  std::fprintf(stderr, "comuros bench %s: %s\nusage: comuros bench %s %s\n", name.c_str(), message.c_str(), name.c_str(),
+               usage.c_str());
+  return 2;
+}
+
+int bench_failure(const std::string& name, const std::string& message, const std::string& log_dir) {
+  if (log_dir.empty()) std::fprintf(stderr, "comuros bench %s: %s\n", name.c_str(), message.c_str());
+  else std::fprintf(stderr, "comuros bench %s: %s (logs in %s)\n", name.c_str(), message.c_str(), log_dir.c_str());
+  return 1;
+}
+
 int emit_result(const std::string& name, const nlohmann::json& result, const std::string& table,
                 const std::string& json_target) {
   if (json_target == "-") {

@@ -2,6 +2,7 @@
 // per benchmark, cmd_bench_<name>.cpp), like the commands in command.h.
 #pragma once
 
+#include <chrono>
 #include <functional>
 #include <map>
 #include <string>
@@ -32,5 +33,14 @@ int emit_result(const std::string& name, const nlohmann::json& result, const std
 // --NAME as a whole number in [min, max], `fallback` when absent; the error
 // names the option, the range and what was given.
 Expected<int> integer_option(const service::Args& args, const std::string& name, int fallback, int min, int max);
+
+// "comuros bench NAME: MESSAGE" and the usage line on stderr; returns 2.
+int bench_usage_error(const std::string& name, const std::string& usage, const std::string& message);
+// "comuros bench NAME: MESSAGE" (and where the logs are, if any) on stderr; returns 1.
+int bench_failure(const std::string& name, const std::string& message, const std::string& log_dir = "");
+
+inline double ms_between(std::chrono::steady_clock::time_point from, std::chrono::steady_clock::time_point to) {
+  return std::chrono::duration<double, std::milli>(to - from).count();
+}
 
 }  // namespace comuros::cli

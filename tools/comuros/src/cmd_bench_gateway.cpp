@@ -33,15 +33,9 @@ using namespace std::chrono_literals;
 
 constexpr const char* kUsage = "[--runs N] [--concurrency C] [--slow-ms MS] [--config FILE] [--logs DIR] [--json FILE|-]";
 
-int usage_error(const std::string& message) {
-  std::fprintf(stderr, "comuros bench gateway: %s\nusage: comuros bench gateway %s\n", message.c_str(), kUsage);
-  return 2;
-}
+int usage_error(const std::string& message) { return bench_usage_error("gateway", kUsage, message); }
 
-int fail(const std::string& message) {
-  std::fprintf(stderr, "comuros bench gateway: %s\n", message.c_str());
-  return 1;
-}
+int fail(const std::string& message) { return bench_failure("gateway", message); }
 
 
 double ms_since(Clock::time_point start) { return std::chrono::duration<double, std::milli>(Clock::now() - start).count(); }

@@ -49,14 +49,10 @@ constexpr const char* kUsage =
 constexpr int kCommandHops = 7;
 constexpr int kEventHops = 7;
 
-int usage_error(const std::string& message) {
-  std::fprintf(stderr, "comuros bench latency: %s\nusage: comuros bench latency %s\n", message.c_str(), kUsage);
-  return 2;
-}
+int usage_error(const std::string& message) { return bench_usage_error("latency", kUsage, message); }
 
 int fail(const std::string& message, const process::ProcessGroup& group) {
-  std::fprintf(stderr, "comuros bench latency: %s (logs in %s)\n", message.c_str(), group.log_dir().c_str());
-  return 1;
+  return bench_failure("latency", message, group.log_dir().string());
 }
 
 
@@ -186,10 +182,6 @@ const std::vector<std::string> kCommandStageNames = {
 std::string verdict(const json& ratio) {
   if (!ratio["p50"].is_number()) return "not measured";
   return ratio["p50"].get<double>() <= 3.0 ? "met" : "MISSED";
-}
-
-double ms_between(Clock::time_point from, Clock::time_point to) {
-  return std::chrono::duration<double, std::milli>(to - from).count();
 }
 
 json ratio_json(const bench::Summary& pipeline, int hops, const bench::Summary& hop) {

@@ -25,10 +25,7 @@ constexpr const char* kUsage =
     "[--workers N] [--profile json|comuros-text] [--temperature T] [--config FILE] [--audit FILE|-] "
     "[--json OUT] [--plot PNG] [--quiet]";
 
-int usage_error(const std::string& message) {
-  std::fprintf(stderr, "comuros bench planning: %s\nusage: comuros bench planning %s\n", message.c_str(), kUsage);
-  return 2;
-}
+int usage_error(const std::string& message) { return bench_usage_error("planning", kUsage, message); }
 
 int bench_planning(int argc, char** argv) {
   auto args = service::Args::parse(argc, argv,

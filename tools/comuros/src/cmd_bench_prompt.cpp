@@ -31,10 +31,7 @@ namespace tmgr = task_manager;
 
 constexpr const char* kUsage = "[--turns 1,10,100] [--teams 3,20,106] [--team-turns N] [--scenario S] [--json FILE|-]";
 
-int usage_error(const std::string& message) {
-  std::fprintf(stderr, "comuros bench prompt: %s\nusage: comuros bench prompt %s\n", message.c_str(), kUsage);
-  return 2;
-}
+int usage_error(const std::string& message) { return bench_usage_error("prompt", kUsage, message); }
 
 Expected<std::vector<int>> int_list(const std::string& text, const std::string& option) {
   std::vector<int> out;

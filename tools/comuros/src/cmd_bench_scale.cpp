@@ -42,18 +42,10 @@ using namespace std::chrono_literals;
 constexpr const char* kUsage =
     "--robots N [--idle-s S] [--timeout S] [--lease-ms MS] [--discovery-server] [--logs DIR] [--json FILE|-]";
 
-int usage_error(const std::string& message) {
-  std::fprintf(stderr, "comuros bench scale: %s\nusage: comuros bench scale %s\n", message.c_str(), kUsage);
-  return 2;
-}
+int usage_error(const std::string& message) { return bench_usage_error("scale", kUsage, message); }
 
 int fail(const std::string& message, const process::ProcessGroup& group) {
-  std::fprintf(stderr, "comuros bench scale: %s (logs in %s)\n", message.c_str(), group.log_dir().c_str());
-  return 1;
-}
-
-double ms_between(Clock::time_point from, Clock::time_point to) {
-  return std::chrono::duration<double, std::milli>(to - from).count();
+  return bench_failure("scale", message, group.log_dir().string());
 }
 
 // First IN_PROGRESS status and first driver goal per robot after a moment.

@@ -160,6 +160,9 @@ class Driver {
   std::string resolve_name(const std::string& name) const;
   std::chrono::milliseconds timeout_for(double sim_seconds) const;
   void set_progress(std::function<std::pair<double, std::string>()> fn);
+  // Progress of an action that takes `duration` simulated seconds from `start`;
+  // `instant_fraction` is reported for an action of no duration.
+  void set_timed_progress(double start, double duration, const std::string& label, double instant_fraction);
   DriverResult result(DriverResultCode code, std::string message, std::vector<Arg> values = {}) const;
   std::vector<Arg> pose_values() const;
 
