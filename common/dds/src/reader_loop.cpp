@@ -32,9 +32,12 @@ void ReaderLoop::run() {
   // Samples that arrived before the thread started are drained first.
   drain_();
   while (!stopping_) {
-    // No timeout: data, the stop and wake guard conditions are the only reasons
-    // to run, so an idle reader costs nothing (it used to poll 5 times a second).
-    waitset_.wait(active, eprosima::fastrtps::c_TimeInfinite);
+    // A bounded wait: besides never hanging shutdown on a lost trigger, the
+    // periodic drain is load-bearing. With no timeout (tried once) the
+    // multi-host rejoin test failed 4 runs of 4 (the rejoined robot's state
+    // stayed unseen; not analysed further): something can sit in the reader
+    // without a trigger, and the timeout bounds how long.
+    waitset_.wait(active, eprosima::fastrtps::Duration_t(0, 200000000));
     if (stopping_) break;
     wake_.set_trigger_value(false);
     drain_();
