@@ -25,6 +25,7 @@
 #include "comuros/dds/reader.h"
 #include "comuros/dds/topics.h"
 #include "comuros/dds/writer.h"
+#include "comuros/env.h"
 #include "comuros/process/process_group.h"
 #include "comuros/testing/isolation.h"
 
@@ -246,7 +247,9 @@ TEST(MultiHost, RobotHostCutMidMissionIsLostReplannedAndRejoins) {
                                               {"COMUROS_HOME", COMUROS_SOURCE_DIR},
                                               {"COMUROS_INTERFACE", net.address(host)},
                                               {"COMUROS_PEERS", all_peers},
-                                              {"COMUROS_LEASE_MS", std::to_string(lease_ms)}, {"COMUROS_LOG_LEVEL", "info"}};
+                                              {"COMUROS_LEASE_MS", std::to_string(lease_ms)},
+                                              // info unless asked for more (COMUROS_LOG_LEVEL=debug shows DDS matches)
+                                              {"COMUROS_LOG_LEVEL", env::string("COMUROS_LOG_LEVEL", "info")}};
   };
   // `ip netns exec NS program args...`: the child runs on that host.
   const auto on_host = [&](const std::string& ns, const std::string& name, const fs::path& program,

@@ -1,11 +1,17 @@
 #include "comuros/dds/participant.h"
 
+#include "comuros/dds/participant_events.h"
+
 #include <cstdlib>
 #include <filesystem>
+#include <mutex>
+#include <regex>
 #include <sstream>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/core/status/StatusMask.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/log/Log.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/publisher/qos/PublisherQos.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
@@ -52,6 +58,35 @@ bool load_profiles_file(fdds::DomainParticipantFactory& factory) {
   return true;
 }
 
+// Fast DDS's own log (stdout) shows errors only; handshake and discovery
+// traces need its Info level: COMUROS_FASTDDS_LOG=error|warning|info, and
+// COMUROS_FASTDDS_LOG_CATEGORY a regular expression of categories (e.g.
+// SECURITY for the DDS-Security handshakes, docs/security.md). Once per process.
+void configure_fastdds_log() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    const std::string level = env::string("COMUROS_FASTDDS_LOG", "");
+    if (level.empty()) return;
+    using Log = fdds::Log;
+    if (level == "error") {
+      Log::SetVerbosity(Log::Kind::Error);
+    } else if (level == "warning") {
+      Log::SetVerbosity(Log::Kind::Warning);
+    } else if (level == "info") {
+      Log::SetVerbosity(Log::Kind::Info);
+    } else {
+      throw ConfigError("COMUROS_FASTDDS_LOG='" + level + "': use error, warning or info");
+    }
+    const std::string category = env::string("COMUROS_FASTDDS_LOG_CATEGORY", "");
+    if (category.empty()) return;
+    try {
+      Log::SetCategoryFilter(std::regex(category));
+    } catch (const std::regex_error& e) {
+      throw ConfigError("COMUROS_FASTDDS_LOG_CATEGORY='" + category + "' is not a regular expression (" + e.what() + ")");
+    }
+  });
+}
+
 // The project's own participant settings, used when no profiles file is given.
 void apply_builtin_settings(const ParticipantOptions& options, fdds::DomainParticipantQos& qos) {
   auto& discovery = qos.wire_protocol().builtin.discovery_config;
@@ -61,14 +96,21 @@ void apply_builtin_settings(const ParticipantOptions& options, fdds::DomainParti
   discovery.initial_announcements.count = 5;
   discovery.initial_announcements.period = Duration_t(0, 50000000);
 
-  if (!options.interface_address.empty() || !options.shared_memory) {
-    qos.transport().use_builtin_transports = false;
-    auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
-    if (!options.interface_address.empty()) udp->interfaceWhiteList.push_back(options.interface_address);
-    qos.transport().user_transports.push_back(udp);
-    if (options.shared_memory) {
-      qos.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
-    }
+  // Our own UDP transport always (the builtin one is UDP + shared memory with
+  // the system's default socket buffers).
+  qos.transport().use_builtin_transports = false;
+  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  if (!options.interface_address.empty()) udp->interfaceWhiteList.push_back(options.interface_address);
+  // The system default (212992 bytes here) overflowed when a secured system
+  // started on a loaded machine: hundreds of datagrams dropped per socket,
+  // some of them DDS-Security handshake messages that Fast DDS 2.9 never
+  // sends again, so a pair of processes never matched (docs/security.md).
+  // Linux caps the size at net.core.rmem_max / wmem_max.
+  udp->receiveBufferSize = options.udp_buffer_bytes;
+  udp->sendBufferSize = options.udp_buffer_bytes;
+  qos.transport().user_transports.push_back(udp);
+  if (options.shared_memory) {
+    qos.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
   }
   for (const std::string& peer : options.peers) {
     eprosima::fastrtps::rtps::Locator_t locator;
@@ -101,6 +143,8 @@ ParticipantOptions ParticipantOptions::from_env(std::string process_name) {
   options.peers = env::list("COMUROS_PEERS");
   options.shared_memory = env::integer("COMUROS_SHM", 0, 0, 1) == 1;
   options.lease = std::chrono::milliseconds(env::integer("COMUROS_LEASE_MS", 2000, 300, 600000));
+  options.udp_buffer_bytes = static_cast<uint32_t>(
+      env::integer("COMUROS_UDP_BUFFER_BYTES", options.udp_buffer_bytes, 65536, 268435456));
   options.announcement = std::max(std::chrono::milliseconds(100), options.lease / 4);
   options.security_dir = env::string("COMUROS_SECURITY_DIR", "");
   options.identity = env::string("COMUROS_IDENTITY", identity_for(options.name));
@@ -146,6 +190,7 @@ std::map<std::string, std::string> security_properties(const ParticipantOptions&
 }
 
 Participant::Participant(ParticipantOptions options) : options_(std::move(options)) {
+  configure_fastdds_log();
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   // Profiles apply only when loaded before the default QoS is read.
   const bool profiled = load_profiles_file(*factory);
@@ -177,7 +222,10 @@ Participant::Participant(ParticipantOptions options) : options_(std::move(option
       qos.properties().properties().emplace_back(name, value);
     }
   }
-  participant_ = factory->create_participant(options_.domain_id, qos);
+  // Discovery and authentication callbacks only (they are not status-masked);
+  // every entity status stays with the entities' own listeners and conditions.
+  events_ = std::make_unique<ParticipantEvents>(options_.name);
+  participant_ = factory->create_participant(options_.domain_id, qos, events_.get(), fdds::StatusMask::none());
   if (participant_ == nullptr) {
     // With security on, Fast DDS logs the plugin's reason (bad signature,
     // expired certificate, subject not in the permissions) before this.
@@ -186,6 +234,13 @@ Participant::Participant(ParticipantOptions options) : options_(std::move(option
                                                   : " with identity '" + options_.identity + "' from " +
                                                         options_.security_dir + " (see the Fast DDS security error above)"));
   }
+  spdlog::debug("dds participant {}: {} on domain {}{}", options_.name,
+                [&] {
+                  std::ostringstream guid;
+                  guid << participant_->guid().guidPrefix;
+                  return guid.str();
+                }(),
+                options_.domain_id, options_.security_dir.empty() ? "" : " as identity " + options_.identity);
   fdds::PublisherQos pub_qos = participant_->get_default_publisher_qos();
   fdds::SubscriberQos sub_qos = participant_->get_default_subscriber_qos();
   if (!options_.partition.empty()) {
@@ -203,6 +258,7 @@ Participant::Participant(ParticipantOptions options) : options_(std::move(option
 Participant::~Participant() {
   if (participant_ == nullptr) return;
   participant_->delete_contained_entities();
+  participant_->set_listener(nullptr);
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
 }
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <chrono>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -29,6 +30,11 @@ struct ParticipantOptions {
   // Off by default: a peer killed mid-write can leave Fast DDS 2.9's shared
   // memory ports unusable for the others (docs/dds.md); UDP loopback is enough here.
   bool shared_memory = false;
+  // Send and receive buffer of every UDP socket (COMUROS_UDP_BUFFER_BYTES).
+  // The system's default (about 200 KB) overflows during the discovery and
+  // DDS-Security handshake burst of a whole system starting on a loaded
+  // machine (docs/security.md); Linux caps it at net.core.rmem_max/wmem_max.
+  uint32_t udp_buffer_bytes = 4u << 20;
   // How long peers wait before dropping this participant; also the
   // liveliness lease of state topics (qos.h). With a profiles file,
   // Participant replaces it by the profile's leaseDuration.
@@ -42,7 +48,8 @@ struct ParticipantOptions {
   std::string identity;
 
   // Reads COMUROS_DOMAIN, COMUROS_PARTITION, COMUROS_INTERFACE, COMUROS_PEERS
-  // (comma separated), COMUROS_SHM (1 enables shared memory), COMUROS_LEASE_MS.
+  // (comma separated), COMUROS_SHM (1 enables shared memory), COMUROS_LEASE_MS,
+  // COMUROS_UDP_BUFFER_BYTES.
   // Throws ConfigError on malformed values.
   static ParticipantOptions from_env(std::string process_name);
   // The identity a process uses when COMUROS_IDENTITY is not set, so one
@@ -56,6 +63,8 @@ struct ParticipantOptions {
 // for `options.identity` in `options.security_dir`. Throws ConfigError naming
 // the missing file when the identity is incomplete.
 std::map<std::string, std::string> security_properties(const ParticipantOptions& options);
+
+class ParticipantEvents;
 
 class Participant {
  public:
@@ -74,6 +83,7 @@ class Participant {
 
  private:
   ParticipantOptions options_;
+  std::unique_ptr<ParticipantEvents> events_;  // outlives participant_ (deleted in the destructor)
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;

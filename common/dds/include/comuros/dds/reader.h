@@ -10,6 +10,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 
 #include <fastdds/dds/core/status/StatusMask.hpp>
@@ -19,6 +20,7 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <spdlog/spdlog.h>
 
 #include "comuros/dds/instance_writers.h"
 #include "comuros/dds/participant.h"
@@ -72,6 +74,7 @@ class Reader {
         on_plain_sample_(std::move(on_plain)),
         on_identified_sample_(std::move(on_identified)),
         on_gone_(std::move(on_gone)),
+        topic_(topic.name),
         events_(topic.name, [this] { wake(); }) {
     eprosima::fastdds::dds::TypeSupport type(new typename TypeSupportFor<T>::type());
     auto& dds_topic = participant.topic(topic.name, type);
@@ -96,10 +99,12 @@ class Reader {
   void handle_writer_events() {
     for (const ReaderEvents::WriterEvent& event : events_.take_events()) {
       if (event.alive) {
-        dead_writers_.erase(event.writer);
+        if (dead_writers_.erase(event.writer) > 0) spdlog::debug("{}: writer {} matched again", topic_, hex(event.writer));
         continue;
       }
+      spdlog::debug("{}: writer {} lost", topic_, hex(event.writer));
       dead_writers_[event.writer] = event.at_unix_ns;
+      stale_reported_.erase(event.writer);
       for (const HandleBytes& instance : writers_.writer_lost(event.writer)) {
         const auto last = last_of_.find(instance);
         if (last == last_of_.end()) continue;
@@ -108,6 +113,16 @@ class Reader {
         if (on_gone_) on_gone_(key, InstanceGone::kNoWriters);
       }
     }
+  }
+
+  static std::string hex(const HandleBytes& bytes) {
+    static constexpr char kDigits[] = "0123456789abcdef";
+    std::string out;
+    for (uint8_t b : bytes) {
+      out += kDigits[b >> 4];
+      out += kDigits[b & 15];
+    }
+    return out;
   }
 
   static int64_t unix_ns(const eprosima::fastrtps::rtps::Time_t& time) {
@@ -131,7 +146,14 @@ class Reader {
           // unmatched writer, so a later one proves it was matched again, even
           // if its "back" event has not been seen yet (or was never told).
           if (const auto dead = dead_writers_.find(writer); dead != dead_writers_.end()) {
-            if (unix_ns(info.reception_timestamp) <= dead->second) continue;
+            if (unix_ns(info.reception_timestamp) <= dead->second) {
+              if (stale_reported_.insert(writer).second) {
+                spdlog::debug("{}: dropping samples of lost writer {} (received {} ns before its loss)", topic_,
+                              hex(writer), dead->second - unix_ns(info.reception_timestamp));
+              }
+              continue;
+            }
+            spdlog::debug("{}: writer {} is back (a sample received after its loss)", topic_, hex(writer));
             dead_writers_.erase(dead);
           }
         }
@@ -167,6 +189,8 @@ class Reader {
   InstanceWriters writers_;
   std::map<HandleBytes, T> last_of_;  // instance -> its last sample (for on_gone_'s key)
   std::map<HandleBytes, int64_t> dead_writers_;  // lost and not back yet -> when lost (unix ns)
+  std::set<HandleBytes> stale_reported_;          // lost writers whose dropped samples were logged
+  std::string topic_;
   ReaderEvents events_;               // outlives reader_ (deleted in the destructor)
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
   std::mutex loop_mutex_;
