@@ -112,6 +112,30 @@ void apply_builtin_settings(const ParticipantOptions& options, fdds::DomainParti
   if (options.shared_memory) {
     qos.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
   }
+  if (!options.security_dir.empty()) {
+    // DDS-Security: discovery over unicast only, so that every discovery
+    // message and every PKI-DH handshake message of a peer reaches this
+    // participant on one socket, read by one thread. Fast DDS 2.9 takes a
+    // peer's authentication state out of its table while it handles a
+    // discovery message from that peer (multicast: another receive thread)
+    // and silently drops handshake messages arriving meanwhile; some of them
+    // are never sent again, and the pair stayed unauthenticated for good
+    // (docs/security.md, "Fixed: pairs that never authenticated").
+    const std::string local = options.interface_address.empty() ? "0.0.0.0" : options.interface_address;
+    eprosima::fastrtps::rtps::Locator_t metatraffic;
+    metatraffic.kind = LOCATOR_KIND_UDPv4;
+    eprosima::fastrtps::rtps::IPLocator::setIPv4(metatraffic, local);
+    auto& builtin = qos.wire_protocol().builtin;
+    builtin.metatrafficUnicastLocatorList.push_back(metatraffic);  // and no multicast one: multicast discovery off
+    builtin.metatrafficMulticastLocatorList.clear();
+    eprosima::fastrtps::rtps::Locator_t self;
+    self.kind = LOCATOR_KIND_UDPv4;
+    eprosima::fastrtps::rtps::IPLocator::setIPv4(self, options.interface_address.empty() ? "127.0.0.1"
+                                                                                        : options.interface_address);
+    builtin.initialPeersList.push_back(self);  // the processes of this host
+    // Announcements go to the discovery ports of participant ids 0..range-1 on every peer.
+    udp->maxInitialPeersRange = options.peer_participants;
+  }
   for (const std::string& peer : options.peers) {
     eprosima::fastrtps::rtps::Locator_t locator;
     if (!eprosima::fastrtps::rtps::IPLocator::setIPv4(locator, peer)) {
@@ -143,6 +167,7 @@ ParticipantOptions ParticipantOptions::from_env(std::string process_name) {
   options.peers = env::list("COMUROS_PEERS");
   options.shared_memory = env::integer("COMUROS_SHM", 0, 0, 1) == 1;
   options.lease = std::chrono::milliseconds(env::integer("COMUROS_LEASE_MS", 2000, 300, 600000));
+  options.peer_participants = static_cast<uint32_t>(env::integer("COMUROS_PEER_PARTICIPANTS", options.peer_participants, 1, 120));
   options.udp_buffer_bytes = static_cast<uint32_t>(
       env::integer("COMUROS_UDP_BUFFER_BYTES", options.udp_buffer_bytes, 65536, 268435456));
   options.announcement = std::max(std::chrono::milliseconds(100), options.lease / 4);

@@ -35,6 +35,11 @@ struct ParticipantOptions {
   // DDS-Security handshake burst of a whole system starting on a loaded
   // machine (docs/security.md); Linux caps it at net.core.rmem_max/wmem_max.
   uint32_t udp_buffer_bytes = 4u << 20;
+  // With DDS-Security, discovery is unicast only (docs/security.md): to this
+  // host (COMUROS_INTERFACE or 127.0.0.1) and the peers, at the ports of
+  // participant ids 0..peer_participants-1 (COMUROS_PEER_PARTICIPANTS): at
+  // least the number of DDS processes on the busiest host.
+  uint32_t peer_participants = 32;
   // How long peers wait before dropping this participant; also the
   // liveliness lease of state topics (qos.h). With a profiles file,
   // Participant replaces it by the profile's leaseDuration.
@@ -49,7 +54,7 @@ struct ParticipantOptions {
 
   // Reads COMUROS_DOMAIN, COMUROS_PARTITION, COMUROS_INTERFACE, COMUROS_PEERS
   // (comma separated), COMUROS_SHM (1 enables shared memory), COMUROS_LEASE_MS,
-  // COMUROS_UDP_BUFFER_BYTES.
+  // COMUROS_UDP_BUFFER_BYTES, COMUROS_PEER_PARTICIPANTS.
   // Throws ConfigError on malformed values.
   static ParticipantOptions from_env(std::string process_name);
   // The identity a process uses when COMUROS_IDENTITY is not set, so one
