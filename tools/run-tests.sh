@@ -9,8 +9,8 @@ jobs="$(nproc)"
 
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCOMUROS_WERROR=ON -DCOMUROS_BUILD_TESTS=ON > /dev/null
 cmake --build build -j"$jobs"
-# Tests labelled `flaky` are known to fail sometimes and are open work
-# (docs/security.md, docs/multihost.md); run them with `ctest -L flaky`.
+# A test labelled `flaky` is known to fail sometimes and is open work (none
+# at present); `ctest -L flaky` runs such tests.
 (cd build && ctest --output-on-failure -j"$jobs" --timeout 300 -LE flaky)
 
 # Sanitizer configuration: every unit test (the multi-process integration

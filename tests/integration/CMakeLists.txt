@@ -29,20 +29,13 @@ add_executable(test_security test_security.cpp)
 target_link_libraries(test_security PRIVATE comuros_testing comuros_process comuros_task_manager GTest::gtest_main)
 target_compile_definitions(test_security PRIVATE COMUROS_BIN_DIR="${CMAKE_BINARY_DIR}/bin" COMUROS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 comuros_target_defaults(test_security)
-# The secured mission is flaky (issue 8, docs/security.md "Known limits"): label
-# `flaky`, left out of tools/run-tests.sh, run with `ctest -L flaky`.
-gtest_discover_tests(test_security TEST_FILTER "-*MissionRunsSecured*" TEST_LIST security_tests
-                     DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300 LABELS integration)
-gtest_discover_tests(test_security TEST_FILTER "*MissionRunsSecured*" TEST_LIST security_flaky_tests
-                     DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300 LABELS flaky)
+gtest_discover_tests(test_security DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300 LABELS integration)
 # Network namespaces + veth per host, a robot's link cut mid-mission (needs root).
 add_executable(test_multihost test_multihost.cpp)
 target_link_libraries(test_multihost PRIVATE comuros_testing comuros_process GTest::gtest_main)
 target_compile_definitions(test_multihost PRIVATE COMUROS_BIN_DIR="${CMAKE_BINARY_DIR}/bin" COMUROS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 comuros_target_defaults(test_multihost)
-# Flaky after the merge with the crash work (1 failure in a clean-clone run: the
-# rejoined robot's state not seen; 5 of 5 alone afterwards): `flaky` until understood.
-gtest_discover_tests(test_multihost DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 150 LABELS flaky RUN_SERIAL TRUE
+gtest_discover_tests(test_multihost DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 150 LABELS integration RUN_SERIAL TRUE
                      SKIP_REGULAR_EXPRESSION "SKIPPED:")
 # The disaster-relief simulation and its re-prioritisation variant through `comuros demo`.
 add_executable(test_disaster_relief test_disaster_relief.cpp)

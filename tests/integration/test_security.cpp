@@ -278,9 +278,7 @@ TEST_F(Security, MissionRunsSecuredAndOutsidersCanNeitherReadNorWrite) {
 
   // Outsiders: no security at all, and a valid-looking identity from another CA;
   // and burger's own agent identity, speaking for waffle. Made once the system
-  // is up: Fast DDS 2.9 gives up a PKI-DH handshake after a fixed number of
-  // resends, and 14 secured participants handshaking at once on a loaded
-  // 2-core machine sometimes left one pair unmatched (docs/security.md).
+  // is up, so that what they must not see is sent after they exist.
   dds::Participant plain(testing::participant_options(isolation, "plain-intruder"));
   Tap plain_seen;
   Listener plain_listen(plain, plain_seen);
