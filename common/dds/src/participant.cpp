@@ -58,8 +58,8 @@ bool load_profiles_file(fdds::DomainParticipantFactory& factory) {
   return true;
 }
 
-// Fast DDS's own log (stdout) shows errors only; handshake and discovery
-// traces need its Info level: COMUROS_FASTDDS_LOG=error|warning|info, and
+// Fast DDS's own log (stdout) shows errors only; its warnings (and Info, in
+// builds that keep it) with COMUROS_FASTDDS_LOG=error|warning|info, and
 // COMUROS_FASTDDS_LOG_CATEGORY a regular expression of categories (e.g.
 // SECURITY for the DDS-Security handshakes, docs/security.md). Once per process.
 void configure_fastdds_log() {
@@ -102,9 +102,8 @@ void apply_builtin_settings(const ParticipantOptions& options, fdds::DomainParti
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
   if (!options.interface_address.empty()) udp->interfaceWhiteList.push_back(options.interface_address);
   // The system default (212992 bytes here) overflowed when a secured system
-  // started on a loaded machine: hundreds of datagrams dropped per socket,
-  // some of them DDS-Security handshake messages that Fast DDS 2.9 never
-  // sends again, so a pair of processes never matched (docs/security.md).
+  // of 14 processes started on a loaded machine: 20-180 datagrams dropped per
+  // discovery socket, each one a resend and a delay (docs/security.md).
   // Linux caps the size at net.core.rmem_max / wmem_max.
   udp->receiveBufferSize = options.udp_buffer_bytes;
   udp->sendBufferSize = options.udp_buffer_bytes;
@@ -120,7 +119,7 @@ void apply_builtin_settings(const ParticipantOptions& options, fdds::DomainParti
     // discovery message from that peer (multicast: another receive thread)
     // and silently drops handshake messages arriving meanwhile; some of them
     // are never sent again, and the pair stayed unauthenticated for good
-    // (docs/security.md, "Fixed: pairs that never authenticated").
+    // (docs/security.md, "Fixed: pairs of processes that never authenticated").
     const std::string local = options.interface_address.empty() ? "0.0.0.0" : options.interface_address;
     eprosima::fastrtps::rtps::Locator_t metatraffic;
     metatraffic.kind = LOCATOR_KIND_UDPv4;
