@@ -79,3 +79,9 @@ target_link_libraries(test_crash PRIVATE comuros_testing comuros_process comuros
 target_compile_definitions(test_crash PRIVATE COMUROS_BIN_DIR="${CMAKE_BINARY_DIR}/bin" COMUROS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 comuros_target_defaults(test_crash)
 gtest_discover_tests(test_crash DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 LABELS integration)
+# comuros soak: a minute of mission rounds with faults (nothing stuck), and a frozen world (stuck, detected).
+add_executable(test_soak test_soak.cpp)
+target_link_libraries(test_soak PRIVATE comuros_testing comuros_process nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(test_soak PRIVATE COMUROS_BIN_DIR="${CMAKE_BINARY_DIR}/bin" COMUROS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+comuros_target_defaults(test_soak)
+gtest_discover_tests(test_soak DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 100 LABELS integration)

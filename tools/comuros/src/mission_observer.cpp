@@ -14,6 +14,7 @@ MissionObserver::MissionObserver(dds::Participant& participant, std::function<vo
                        [this](const ServiceStatus& s) {
                          std::lock_guard<std::mutex> lock(mutex_);
                          services_[s.name()] = s.state();
+                         if (s.state() == "ready") ready_pids_[s.name()].insert(s.pid());
                        }),
       robots_reader_(participant, topics::kRobotState,
                      [this](const RobotState& s) {
@@ -50,6 +51,12 @@ std::set<std::string> MissionObserver::ready_services() const {
     if (state == "ready") ready.insert(name);
   }
   return ready;
+}
+
+bool MissionObserver::ready_with_pid(const std::string& name, long pid) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto found = ready_pids_.find(name);
+  return found != ready_pids_.end() && found->second.count(pid) > 0;
 }
 
 std::set<std::string> MissionObserver::robots_with_state() const {

@@ -31,6 +31,9 @@ class MissionObserver {
   MissionObserver(dds::Participant& participant, std::function<void(const ChatMessage&)> on_chat);
 
   std::set<std::string> ready_services() const;
+  // Whether the process `pid` announced service `name` ready (a restarted
+  // service is ready when its new pid is; the killed one's sample may linger).
+  bool ready_with_pid(const std::string& name, long pid) const;
   std::set<std::string> robots_with_state() const;
   std::map<std::string, RobotState> robots() const;
   std::vector<ClassifiedEvent> classified_events() const;
@@ -49,6 +52,7 @@ class MissionObserver {
  private:
   mutable std::mutex mutex_;
   std::map<std::string, std::string> services_;  // name -> state
+  std::map<std::string, std::set<long>> ready_pids_;  // name -> pids that said ready
   std::map<std::string, RobotState> robots_;
   std::vector<ClassifiedEvent> classified_;
   std::optional<Plan> plan_;

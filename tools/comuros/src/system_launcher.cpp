@@ -17,7 +17,8 @@ std::vector<std::string> expected_services(const scenario::Scenario& scenario) {
   return names;
 }
 
-Status start_system(process::ProcessGroup& group, const scenario::Scenario& scenario, const SystemOptions& options) {
+std::vector<process::ChildSpec> system_specs(const std::filesystem::path& state_dir, const scenario::Scenario& scenario,
+                                             const SystemOptions& options) {
   const auto bin = process::executable_dir();
   // Every service loads the same variant (its disruptions, robots, rules), not only the demo script.
   const std::string scenario_file =
@@ -25,7 +26,7 @@ Status start_system(process::ProcessGroup& group, const scenario::Scenario& scen
   std::vector<process::ChildSpec> specs;
   // The world's snapshot, like the journal, lives with this run's logs: a restarted world continues this run.
   specs.push_back({"world-sim", bin / "comuros-world-sim",
-                   {"--scenario", scenario_file, "--snapshot", (group.log_dir() / "world.snapshot").string()},
+                   {"--scenario", scenario_file, "--snapshot", (state_dir / "world.snapshot").string()},
                    options.env});
   std::vector<std::string> gateway_args;
   if (!options.llm_config.empty()) gateway_args = {"--config", options.llm_config};
@@ -34,7 +35,7 @@ Status start_system(process::ProcessGroup& group, const scenario::Scenario& scen
   specs.push_back({"event-classifier", bin / "comuros-event-classifier", {"--scenario", scenario_file}, options.env});
   // The journal lives with this run's logs: a fresh system starts a fresh mission.
   std::vector<std::string> task_manager_args{"--scenario", scenario_file, "--journal",
-                                             (group.log_dir() / "task-manager.journal").string()};
+                                             (state_dir / "task-manager.journal").string()};
   task_manager_args.insert(task_manager_args.end(), options.task_manager_args.begin(), options.task_manager_args.end());
   specs.push_back({"task-manager", bin / "comuros-task-manager", task_manager_args, options.env});
   for (const scenario::RobotSpec& robot : scenario.robots) {
@@ -43,7 +44,11 @@ Status start_system(process::ProcessGroup& group, const scenario::Scenario& scen
     specs.push_back({"robot-agent/" + robot.name, bin / "comuros-robot-agent",
                      {"--scenario", scenario_file, "--robot", robot.name}, options.env});
   }
-  for (const process::ChildSpec& spec : specs) {
+  return specs;
+}
+
+Status start_system(process::ProcessGroup& group, const scenario::Scenario& scenario, const SystemOptions& options) {
+  for (const process::ChildSpec& spec : system_specs(group.log_dir(), scenario, options)) {
     auto started = group.start(spec);
     if (!started) return started.error();
   }

@@ -26,6 +26,11 @@ struct SystemOptions {
 // Service names each child announces on comuros/services, for readiness.
 std::vector<std::string> expected_services(const scenario::Scenario& scenario);
 
+// The child of every process of the system; the world's snapshot and the task
+// manager's journal live in `state_dir` (so a restarted child continues the run).
+std::vector<process::ChildSpec> system_specs(const std::filesystem::path& state_dir, const scenario::Scenario& scenario,
+                                             const SystemOptions& options);
+// Starts every child of system_specs(group.log_dir(), ...).
 Status start_system(process::ProcessGroup& group, const scenario::Scenario& scenario, const SystemOptions& options);
 
 class MissionObserver;
