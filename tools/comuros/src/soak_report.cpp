@@ -86,7 +86,7 @@ void print_summary(std::FILE* out, const SoakConfig& config, const SoakResult& r
   for (const StuckTask& s : result.stuck) {
     std::fprintf(out, "  round %d  %s  step %s  robots %s  '%s'  %.0f s without progress from %.0f s%s\n", s.round,
                  s.source.c_str(), s.step.empty() ? "-" : s.step.c_str(), s.robots.empty() ? "-" : s.robots.c_str(),
-                 s.task.c_str(), s.stuck_s, s.since_s, s.cleared ? " (moved again later)" : "");
+                 s.task.c_str(), s.stuck_s, s.since_s, s.cleared ? " (flag cleared later: the step moved or ended)" : "");
   }
   if (result.failures.empty()) {
     std::fprintf(out, "Result: PASS (no stuck task, every round finished%s)\n",
