@@ -495,10 +495,17 @@ void Brain::on_robot_state(const RobotState& state) {
 }
 
 void Brain::robot_back(const std::string& robot) {
-  // The replan while it was gone may have failed goals only it can do: look at them again.
+  // The replan while it was gone may have failed goals only it can do: look at them again. Also
+  // those it found infeasible then (an existing goal replanned as "infeasible" keeps no steps and
+  // stays PENDING, so it is not FAILED; found by `comuros soak`). Goals infeasible from the start
+  // (`infeasible`) are not: nothing changed for them.
   std::vector<std::string> failed;
   for (const Goal& goal : mission_.goals()) {
-    if (!goal.infeasible && mission_.goal_state(goal.id) == TASK_FAILED) failed.push_back(goal.id);
+    if (goal.infeasible) continue;
+    const TaskState state = mission_.goal_state(goal.id);
+    const bool left_infeasible = state == TASK_PENDING && goal.classification == "infeasible" &&
+                                 mission_.steps_of(goal.id).empty();
+    if (state == TASK_FAILED || left_infeasible) failed.push_back(goal.id);
   }
   if (failed.empty()) return;
   journal::Record trigger;

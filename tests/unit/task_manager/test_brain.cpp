@@ -242,6 +242,25 @@ TEST_F(Fixture, LostRobotTriggersAReplanWithoutIt) {
   EXPECT_EQ(ports.requests.size(), 2u);
 }
 
+// Found by `comuros soak` (docs/reliability.md, "Soak"): the failure replan after a driver went
+// away found the goal infeasible ("waffle is not available"); the goal was left without steps,
+// PENDING, and was never planned again when waffle came back (only FAILED goals were).
+TEST_F(Fixture, AGoalReplannedAsInfeasibleWhileItsRobotWasLostIsPlannedAgainWhenTheRobotIsBack) {
+  ports.replies.push_back(plan_json("new1", "independent", {step_json("s1", "task", {"waffle"}, "go to bottle", {}, "new1")}));
+  say("c1", "waffle go to the bottle");
+  status("t1", "waffle", TASK_IN_PROGRESS);
+  ports.replies.push_back(plan_json("g1", "infeasible", {}, "waffle is not available", "waffle go to the bottle"));
+  brain->on_robot_gone("waffle");
+  ASSERT_EQ(ports.requests.size(), 2u) << ports.chat_dump();
+  ASSERT_NE(brain->mission().goal_state("g1"), TASK_COMPLETED);
+  ports.replies.push_back(plan_json("g1", "independent", {step_json("s1", "task", {"waffle"}, "go to bottle", {}, "g1")}));
+  report_robot_states();  // waffle is available again
+  EXPECT_TRUE(ports.said("Robot waffle is back")) << ports.chat_dump();
+  ASSERT_EQ(ports.requests.size(), 3u) << ports.chat_dump();
+  ASSERT_FALSE(ports.assigned("waffle").empty());
+  EXPECT_EQ(ports.assigned("waffle").back(), "t2:go to bottle") << ports.chat_dump();
+}
+
 TEST_F(Fixture, RestartRebuildsTheMissionAndResendsUnfinishedWorkWithTheSameIds) {
   ports.replies.push_back(plan_json("new1", "sequential",
                                     {step_json("s1", "task", {"robot_dog"}, "sit", {}, "new1"),
