@@ -28,6 +28,32 @@
 namespace comuros::testing {
 
 // Everything the test saw on the driver and task topics, in arrival order.
+// Runs `comuros ARGS` (as process NAME, its log in LOG_DIR/NAME.log) on the
+// test's own domain and partition until it exits or `timeout` passes; returns
+// its wait status, -1 if it did not start or did not end in time (it is then
+// stopped) — the CLI under test, as a user would run it.
+inline int run_comuros(const std::filesystem::path& log_dir, const std::string& name, const std::vector<std::string>& args,
+                       const Isolation& isolation, std::chrono::seconds timeout) {
+  process::ProcessGroup group(log_dir);
+  auto started = group.start({name, std::filesystem::path(COMUROS_BIN_DIR) / "comuros", args,
+                              {{"COMUROS_DOMAIN", std::to_string(isolation.domain_id)},
+                               {"COMUROS_PARTITION", isolation.partition},
+                               {"COMUROS_HOME", COMUROS_SOURCE_DIR}}});
+  if (!started) return -1;
+  int status = -1;
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < until) {
+    const auto exited = group.reap();
+    if (!exited.empty()) {
+      status = exited.front().second;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  group.stop();
+  return status;
+}
+
 struct Timeline {
   struct Entry {
     std::string what;  // goal | result | cancel | assignment | event (classified; code 1 = relevant)
@@ -159,26 +185,10 @@ class DemoRun {
   }
 
   int run(const std::vector<std::string>& demo_args, std::chrono::seconds timeout = std::chrono::seconds(150)) {
-    process::ProcessGroup group(work_ / "logs");
     std::vector<std::string> args{"demo", "--report", (work_ / "report.json").string(), "--no-color", "--logs",
                                   (work_ / "logs" / "system").string()};
     args.insert(args.end(), demo_args.begin(), demo_args.end());
-    auto demo = group.start({"comuros-demo", std::filesystem::path(COMUROS_BIN_DIR) / "comuros", args,
-                             {{"COMUROS_DOMAIN", std::to_string(isolation_.domain_id)},
-                              {"COMUROS_PARTITION", isolation_.partition},
-                              {"COMUROS_HOME", COMUROS_SOURCE_DIR}}});
-    if (!demo) return -1;
-    int status = -1;
-    const auto until = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < until) {
-      const auto exited = group.reap();
-      if (!exited.empty()) {
-        status = exited.front().second;
-        break;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    }
-    group.stop();
+    const int status = run_comuros(work_ / "logs", "comuros-demo", args, isolation_, timeout);
     std::ifstream log(work_ / "logs" / "comuros-demo.log");
     std::stringstream buffer;
     buffer << log.rdbuf();

@@ -15,8 +15,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "comuros/process/process_group.h"
 #include "comuros/testing/isolation.h"
+#include "demo_run.h"
 
 namespace comuros {
 namespace {
@@ -47,24 +47,8 @@ class SoakRun {
   int run(std::vector<std::string> args, std::chrono::seconds timeout) {
     args.insert(args.begin(), "soak");
     args.insert(args.end(), {"--json", (work_ / "soak.json").string(), "--logs", (work_ / "logs" / "system").string()});
-    process::ProcessGroup group(work_ / "logs");
-    auto soak = group.start({"comuros-soak", fs::path(COMUROS_BIN_DIR) / "comuros", args,
-                             {{"COMUROS_DOMAIN", std::to_string(isolation_.domain_id)},
-                              {"COMUROS_PARTITION", isolation_.partition},
-                              {"COMUROS_HOME", COMUROS_SOURCE_DIR}}});
-    if (!soak) return -1;
-    int status = -1;
-    const auto until = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < until) {
-      const auto exited = group.reap();
-      if (!exited.empty()) {
-        status = exited.front().second;
-        break;
-      }
-      std::this_thread::sleep_for(100ms);
-    }
-    group.stop();
-    std::ifstream log(soak->log);
+    const int status = testing::run_comuros(work_ / "logs", "comuros-soak", args, isolation_, timeout);
+    std::ifstream log(work_ / "logs" / "comuros-soak.log");
     std::stringstream buffer;
     buffer << log.rdbuf();
     output = buffer.str();
