@@ -114,8 +114,9 @@ Expected<GatewayConfig> parse_gateway_config(const json& root, const std::string
 
   Section top(root, where + ": ",
               {"routes", "defaults", "api_keys", "http", "retry", "cooldown", "cache", "structured_output", "workers",
-               "audit_log", "prices_per_million_tokens"});
+               "malloc_arenas", "audit_log", "prices_per_million_tokens"});
   top.integer("workers", config.workers, 1, 256);
+  top.integer("malloc_arenas", config.malloc_arenas, 0, 64);
   top.string("audit_log", config.audit_log);
   if (top.has("defaults")) {
     Section defaults(top.at("defaults"), where + ": defaults", {"openai_base_url", "ollama_base_url"});

@@ -3,6 +3,7 @@
 // API key variables, timeouts, retries, cache, audit log, prices) is
 // deploy/llm.json unless --config (or its old name --routes) says otherwise;
 // --llm SPEC puts one model on every route, --audit FILE moves the audit log.
+#include <malloc.h>
 #include <spdlog/spdlog.h>
 
 #include "comuros/gateway/gateway.h"
@@ -26,6 +27,10 @@ int gateway_main(int argc, char** argv) {
     config->routes = gateway::single_model_routes(*spec);
   }
   if (args->has("audit")) config->audit_log = args->get("audit");
+  // Before any worker thread exists (docs/llm-gateway.md, "Memory").
+  if (config->malloc_arenas > 0 && mallopt(M_ARENA_MAX, config->malloc_arenas) != 1) {
+    spdlog::warn("malloc_arenas {}: glibc refused M_ARENA_MAX; the default arenas stay", config->malloc_arenas);
+  }
   service::Service service("llm-gateway", "llm-gateway");
   gateway::Gateway gateway(service.participant(), *config);
   std::string models;

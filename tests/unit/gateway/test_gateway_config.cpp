@@ -45,7 +45,7 @@ TEST(GatewayConfig, EverySectionIsRead) {
     "cooldown": {"after_failures": 2, "seconds": 10},
     "cache": {"enabled": true, "max_entries": 8, "ttl_s": 60, "nonzero_temperature": true},
     "structured_output": {"repair_rounds": 0, "strict": false},
-    "workers": 3, "audit_log": "/tmp/audit.jsonl",
+    "workers": 3, "malloc_arenas": 4, "audit_log": "/tmp/audit.jsonl",
     "prices_per_million_tokens": {"grok-3": {"prompt": 3, "completion": 15}}})");
   ASSERT_TRUE(config) << config.error().message;
   EXPECT_EQ(config->openai_base_url, "http://127.0.0.1:8080/v1") << "trailing slash dropped";
@@ -58,6 +58,7 @@ TEST(GatewayConfig, EverySectionIsRead) {
   EXPECT_EQ(config->repair_rounds, 0);
   EXPECT_FALSE(config->strict_schema);
   EXPECT_EQ(config->workers, 3u);
+  EXPECT_EQ(config->malloc_arenas, 4);
   EXPECT_DOUBLE_EQ(config->prices.at("grok-3").completion_per_million, 15);
 }
 
@@ -80,6 +81,8 @@ TEST(GatewayConfig, MistakesAreNamedWithTheirPlace) {
   EXPECT_NE(error("{" + routes + R"(, "prices_per_million_tokens": {"m": {"input": 1}}})").find("prices_per_million_tokens.m.input"),
             std::string::npos);
   EXPECT_NE(error(R"({"workers": 2})").find("routes: missing"), std::string::npos);
+  EXPECT_NE(error("{" + routes + R"(, "malloc_arenas": -1})").find("malloc_arenas: must be an integer in [0, 64]"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -68,6 +68,10 @@ struct GatewayConfig {
   int repair_rounds = 1;  // re-asks after a reply that does not match the schema
   bool strict_schema = true;  // json_schema.strict for OpenAI-style providers
   size_t workers = 32;    // requests handled at the same time (32 concurrent slow calls take one call's time)
+  // glibc malloc arenas of the process (0 = glibc's default, 8 per core). Each
+  // worker thread otherwise gets its own arena, which keeps freed memory: a
+  // 10-minute soak grew the gateway's RSS by 17 % with the default, 3.5 % with 2.
+  int malloc_arenas = 2;
   std::string audit_log;  // JSON-lines file of every exchange; "" = none; {uid} and {pid} are filled in
   std::map<std::string, Price> prices;  // by model name as configured
 };
