@@ -72,7 +72,7 @@ run_one() {
     grep -m3 -E "ERROR|SUMMARY|Test unit written" "$out/fuzz.log" || true
     return 1
   fi
-  echo "run-fuzz: $t: ${seconds}s clean, $(grep -m1 -oE 'stat::number_of_executed_units: *[0-9]+' "$out/fuzz.log" | grep -oE '[0-9]+$') inputs, $(ls "$dir"/regressions | wc -l) regression inputs replayed"
+  echo "run-fuzz: $t: ${seconds}s clean, $(grep -m1 -oE 'stat::number_of_executed_units: *[0-9]+' "$out/fuzz.log" | grep -oE '[0-9]+$') inputs, $(find "$dir"/regressions -type f 2>/dev/null | wc -l) regression inputs replayed"
 }
 
 # In batches of --jobs (4 targets x 30 s on 2 cores take ~30 s of wall time).
