@@ -133,17 +133,15 @@ int demo_command(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
 
   // One system per demo run: its own partition unless the caller chose one.
-  dds::ParticipantOptions participant_options = dds::ParticipantOptions::from_env("comuros-demo");
-  if (participant_options.partition.empty()) participant_options.partition = unique_id("demo");
-  const double time_scale = env::number("COMUROS_TIME_SCALE", scenario->time_scale, 0.01, 1000.0);
+  const OwnSystem own = own_system("comuros-demo", "demo", *scenario);
+  const dds::ParticipantOptions& participant_options = own.participant;
+  const double time_scale = own.time_scale;
   SystemOptions system;
   system.scenario_spec = scenario_spec;
   system.llm_spec = args->get("llm", "");
   // The children run in their own directories' context: the file must be found from anywhere.
   if (args->has("llm-config")) system.llm_config = std::filesystem::absolute(args->get("llm-config")).string();
-  system.env = {{"COMUROS_DOMAIN", std::to_string(participant_options.domain_id)},
-                {"COMUROS_PARTITION", participant_options.partition},
-                {"COMUROS_TIME_SCALE", std::to_string(time_scale)}};
+  system.env = own.env;
   const std::string log_dir = args->get("logs", "/tmp/comuros-demo-" + std::to_string(getpid()));
 
   const double epoch = wall_now_s();

@@ -131,15 +131,12 @@ int soak_command(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
 
   // One system per soak run, on its own partition unless the caller chose one (as `comuros demo`).
-  dds::ParticipantOptions participant_options = dds::ParticipantOptions::from_env("comuros-soak");
-  if (participant_options.partition.empty()) participant_options.partition = unique_id("soak");
-  const double time_scale = env::number("COMUROS_TIME_SCALE", scenario->time_scale, 0.01, 1000.0);
+  const OwnSystem own = own_system("comuros-soak", "soak", *scenario);
+  const dds::ParticipantOptions& participant_options = own.participant;
   SystemOptions system;
   system.scenario_spec = scenario->name;
   system.llm_spec = args->get("llm", "");
-  system.env = {{"COMUROS_DOMAIN", std::to_string(participant_options.domain_id)},
-                {"COMUROS_PARTITION", participant_options.partition},
-                {"COMUROS_TIME_SCALE", std::to_string(time_scale)}};
+  system.env = own.env;
   system.task_manager_args = {"--watchdog", std::to_string(config->watchdog_s)};
   const std::filesystem::path log_dir = args->get("logs", "/tmp/comuros-soak-" + std::to_string(getpid()));
   std::fprintf(stderr,

@@ -4,9 +4,23 @@
 #include <fstream>
 #include <thread>
 
+#include "comuros/env.h"
+#include "comuros/ids.h"
 #include "mission_observer.h"
 
 namespace comuros::cli {
+
+OwnSystem own_system(const std::string& participant_name, const std::string& partition_prefix,
+                     const scenario::Scenario& scenario) {
+  OwnSystem own;
+  own.participant = dds::ParticipantOptions::from_env(participant_name);
+  if (own.participant.partition.empty()) own.participant.partition = unique_id(partition_prefix);
+  own.time_scale = env::number("COMUROS_TIME_SCALE", scenario.time_scale, 0.01, 1000.0);
+  own.env = {{"COMUROS_DOMAIN", std::to_string(own.participant.domain_id)},
+             {"COMUROS_PARTITION", own.participant.partition},
+             {"COMUROS_TIME_SCALE", std::to_string(own.time_scale)}};
+  return own;
+}
 
 std::vector<std::string> expected_services(const scenario::Scenario& scenario) {
   std::vector<std::string> names{"world-sim", "llm-gateway", "event-classifier", "task-manager"};

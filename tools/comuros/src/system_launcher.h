@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "comuros/dds/participant.h"
 #include "comuros/expected.h"
 #include "comuros/process/process_group.h"
 #include "comuros/scenario/scenario.h"
@@ -22,6 +23,19 @@ struct SystemOptions {
   std::string llm_config;                     // "" = deploy/llm.json; else the gateway's --config FILE
   std::vector<std::string> task_manager_args;  // appended to the task manager's command line
 };
+
+// The DDS setting of a command that starts its own system (`comuros demo`,
+// `comuros soak`): its participant from the environment, on a fresh partition
+// PREFIX-... unless COMUROS_PARTITION chose one; the time scale (the
+// scenario's unless COMUROS_TIME_SCALE says otherwise); the children's
+// environment to match.
+struct OwnSystem {
+  dds::ParticipantOptions participant;
+  double time_scale = 1.0;
+  std::map<std::string, std::string> env;  // COMUROS_DOMAIN, COMUROS_PARTITION, COMUROS_TIME_SCALE
+};
+OwnSystem own_system(const std::string& participant_name, const std::string& partition_prefix,
+                     const scenario::Scenario& scenario);
 
 // Service names each child announces on comuros/services, for readiness.
 std::vector<std::string> expected_services(const scenario::Scenario& scenario);
