@@ -148,6 +148,15 @@ void AgentCore::publish_status(const TaskAssignment& assignment, TaskState state
   status.detail(detail);
   status.stamp(wall_now_s());
   outputs_.task_status(status);
+  if (state == TASK_IN_PROGRESS || state == TASK_PENDING) return;
+  // The task manager plans on only from a state stamped after a finished step
+  // (BrainOptions::fresh_state_wait): send it now, already idle.
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  if (current_task_ == assignment.task_id()) {
+    mode_ = "idle";
+    current_task_.clear();
+  }
+  publish_robot_state_locked();
 }
 
 void AgentCore::say(const std::string& text, const std::string& ref) {

@@ -159,7 +159,18 @@ struct DriverNode::Impl {
     goal_replier = std::make_unique<GoalReplier>(participant, topics::kDriverGoal, topics::kDriverResult,
                                                  [this](const DriverGoal& goal, GoalReplier::Reply reply) {
                                                    if (goal.robot() != robot) return;  // another robot's driver answers
-                                                   driver->submit(goal, std::move(reply));
+                                                   // The state the goal left behind goes out before its
+                                                   // result, not up to 100 ms later: the agent reports the
+                                                   // step finished with the state that shows it.
+                                                   driver->submit(goal, [this, reply = std::move(reply)](DriverResult result) {
+                                                     double level = 0.0;
+                                                     {
+                                                       std::lock_guard<std::mutex> lock(mutex);
+                                                       level = battery_level;
+                                                     }
+                                                     write_state_if_changed(level);
+                                                     reply(std::move(result));
+                                                   });
                                                  });
     state_thread = std::thread([this] { publish_states(); });
   }
@@ -208,30 +219,33 @@ struct DriverNode::Impl {
   // 10 N^2 deliveries a second for nothing. The topic is transient-local, so
   // late joiners still get the latest; liveliness is DDS's (automatic).
   void publish_states() {
-    std::optional<DriverState> last;
-    auto last_write = std::chrono::steady_clock::time_point{};
     std::unique_lock<std::mutex> lock(mutex);
     while (!stopping) {
       const double level = battery_level;
       lock.unlock();
-      if (auto world = port.latest()) {
-        const auto& caps = driver->capabilities();
-        if (auto state = make_driver_state(*world, robot, caps.has_posture, caps.has_arm, level, team)) {
-          const auto now = std::chrono::steady_clock::now();
-          if (!last || !same_state(*last, *state) || now - last_write >= 1s) {
-            if (Status s = state_writer.write(*state); !s) {
-              spdlog::warn("{}", s.error().message);
-            } else {
-              last = *state;
-              last_write = now;
-            }
-          }
-        }
-      }
+      write_state_if_changed(level);
       check_agent();
       lock.lock();
       stop_signal.wait_for(lock, 100ms, [&] { return stopping; });
     }
+  }
+
+  // Writes the state the world shows now if it changed (or 1 s after the last write).
+  void write_state_if_changed(double level) {
+    const auto world = port.latest();
+    if (!world) return;
+    const auto& caps = driver->capabilities();
+    const auto state = make_driver_state(*world, robot, caps.has_posture, caps.has_arm, level, team);
+    if (!state) return;
+    std::lock_guard<std::mutex> lock(state_write_mutex);
+    const auto now = std::chrono::steady_clock::now();
+    if (last_state && same_state(*last_state, *state) && now - last_state_write < 1s) return;
+    if (Status s = state_writer.write(*state); !s) {
+      spdlog::warn("{}", s.error().message);
+      return;
+    }
+    last_state = *state;
+    last_state_write = now;
   }
 
   void agent_gone(const std::string& why) {
@@ -268,6 +282,9 @@ struct DriverNode::Impl {
   DdsWorldPort port;
   dds::Writer<DriverFeedback> feedback_writer;
   dds::Writer<DriverState> state_writer;
+  std::mutex state_write_mutex;  // the state thread and goal results both write states
+  std::optional<DriverState> last_state;
+  std::chrono::steady_clock::time_point last_state_write{};
   dds::Writer<RawEvent> event_writer;
   std::unique_ptr<DdsFormationPort> formation_port;  // team members only; outlives the driver
   std::unique_ptr<DdsVisionPort> vision_port;        // perception vlm_check only

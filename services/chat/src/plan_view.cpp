@@ -12,8 +12,8 @@ bool is_terminal(TaskState state) {
 
 json plan_json(const Plan& plan) {
   json out = {{"plan_id", plan.plan_id()}, {"revision", plan.revision()}, {"stamp", plan.stamp()},
-              {"trigger", plan.trigger()}, {"message", plan.message()},   {"goals", json::array()},
-              {"steps", json::array()}};
+              {"trigger", plan.trigger()}, {"message", plan.message()},   {"retired_goals", plan.retired_goals()},
+              {"goals", json::array()}, {"steps", json::array()}};
   for (const PlanGoal& goal : plan.goals()) {
     out["goals"].push_back({{"id", goal.id()},
                             {"text", goal.text()},

@@ -59,6 +59,7 @@ export class BoardView {
     }
     const trigger = plan.trigger ? this.callbacks.triggerOf(plan.trigger) : null;
     this.info.replaceChildren(`revision ${plan.revision}`);
+    if (plan.retired_goals > 0) this.info.append(` · ${plan.retired_goals} earlier finished goals not shown`);
     if (trigger) {
       const link = el('button', {type: 'button', class: 'chip plan-trigger', title: 'the latest (re)planning came from this'},
                       `after ${trigger.role === 'event' ? 'event' : 'command'}: ${trigger.text.slice(0, 50)}`);

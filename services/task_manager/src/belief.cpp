@@ -18,6 +18,12 @@ void Belief::on_robot_state(const RobotState& state) {
   robots_[state.robot()] = state;
 }
 
+double Belief::state_stamp(const std::string& robot) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto found = robots_.find(robot);
+  return found == robots_.end() ? 0.0 : found->second.stamp();
+}
+
 void Belief::on_robot_gone(const std::string& robot) {
   std::lock_guard<std::mutex> lock(mutex_);
   auto found = robots_.find(robot);

@@ -138,9 +138,9 @@ Brain::Brain(const scenario::Scenario& scenario, BrainOptions options, Journal& 
       watchdog_(options.watchdog) {}
 
 bool Brain::hold(const journal::Record& accepted) {
-  if (pending_.empty() && !waiting_for_robots()) return false;
+  if (pending_.empty() && !waiting_for_robots() && !waiting_for_fresh_states()) return false;
   pending_.push_back(accepted);  // after earlier held inputs: order is kept
-  if (!told_waiting_) {
+  if (!told_waiting_ && waiting_for_robots()) {
     told_waiting_ = true;
     say("Waiting for " + text::join(unreported_robots(), ", ") + " to report a state before planning.", input_id(accepted));
   }
@@ -206,6 +206,19 @@ void Brain::apply(const journal::Record& r) {
     case journal::Record::BODY_NOT_SET:
       break;
   }
+  if (r.has_status() || r.has_plan() || r.has_human_done()) retire_finished_goals();
+}
+
+void Brain::retire_finished_goals() {
+  // Part of applying a record, so that recovery from the journal ends with the same live mission.
+  const Mission::Retired retired = mission_.retire_finished(options_.live_finished_goals);
+  for (const std::string& goal : retired.goals) failure_replans_.erase(goal);
+  for (const std::string& step : retired.steps) {
+    const std::string prefix = step + "/";
+    for (auto sent = last_sent_.lower_bound(prefix); sent != last_sent_.end() && sent->first.rfind(prefix, 0) == 0;) {
+      sent = last_sent_.erase(sent);
+    }
+  }
 }
 
 void Brain::recover() {
@@ -246,6 +259,7 @@ void Brain::recover() {
     const std::string id = input_id(r);
     if (!id.empty() && handled_.count(id) == 0) pending_.push_back(r);
   }
+  journal_.release_recovered();
   dispatch();
 }
 
@@ -261,8 +275,19 @@ bool Brain::waiting_for_robots() const {
   return std::chrono::steady_clock::now() < discovery_deadline_ && !unreported_robots().empty();
 }
 
+bool Brain::waiting_for_fresh_states() {
+  const auto now = std::chrono::steady_clock::now();
+  for (auto stale = stale_states_.begin(); stale != stale_states_.end();) {
+    if (now < stale->second.give_up) return true;
+    spdlog::warn("{} sent no state after its last task status within {} ms; planning with its last state",
+                 stale->first, options_.fresh_state_wait.count());
+    stale = stale_states_.erase(stale);
+  }
+  return false;
+}
+
 void Brain::handle_pending_inputs() {
-  if (pending_.empty() || waiting_for_robots()) return;
+  if (pending_.empty() || waiting_for_robots() || waiting_for_fresh_states()) return;
   if (const auto missing = unreported_robots(); !missing.empty()) {
     say("Robot(s) " + text::join(missing, ", ") + " have not reported a state; planning without them.", "");
   }
@@ -453,6 +478,12 @@ void Brain::on_status(const TaskStatus& status) {
   if (!mission_.accepts_status(status.task_id(), status.robot(), status.state())) return;
   if (!record(status_record(status.task_id(), status.robot(), status.state(), status.detail()))) return;
   watchdog_.on_status(status.task_id());
+  if (is_terminal(status.state()) && status.stamp() > 0 && options_.fresh_state_wait.count() > 0) {
+    const double seen = belief_.state_stamp(status.robot());
+    if (seen < status.stamp()) {
+      stale_states_[status.robot()] = {status.stamp(), std::chrono::steady_clock::now() + options_.fresh_state_wait};
+    }
+  }
   const Step* step = mission_.step(status.task_id());
   if (status.state() == TASK_FAILED && step != nullptr) {
     const std::string what = "step " + step->id + " (" + status.robot() + ": " + step->task + ") failed: " + status.detail();
@@ -486,6 +517,10 @@ void Brain::on_robot_state(const RobotState& state) {
   }
   belief_.on_robot_state(state);
   watchdog_.on_robot_state(state, mission_);
+  if (auto stale = stale_states_.find(state.robot()); stale != stale_states_.end() &&
+                                                      state.stamp() >= stale->second.status_stamp) {
+    stale_states_.erase(stale);
+  }
   handle_pending_inputs();
   if (!state.available()) {
     robot_lost(state.robot(), "reports it is not available (mode " + state.mode() + ")");
@@ -525,6 +560,7 @@ void Brain::on_robot_gone(const std::string& robot) {
 }
 
 void Brain::robot_lost(const std::string& robot, const std::string& why) {
+  stale_states_.erase(robot);  // nothing more will come from it
   if (lost_.count(robot) > 0) return;
   const auto unfinished = mission_.unfinished_steps_of(robot);
   if (unfinished.empty()) return;  // nothing depends on it

@@ -3,6 +3,7 @@
 //                      [--robot-wait SECONDS]   (hold planning until every robot reported, at most this long)
 //                      [--failure-settle SECONDS] (a failure's replan waits this long for the robot's event)
 //                      [--watchdog SECONDS] (a step in progress without progress this long is flagged; 0 = off)
+//                      [--live-finished-goals N] (finished goals kept in the live plan; older ones leave it)
 #include <spdlog/spdlog.h>
 
 #include "comuros/scenario/scenario.h"
@@ -35,7 +36,7 @@ int task_manager_main(int argc, char** argv) {
   using namespace comuros;
   auto args = service::Args::parse(argc, argv,
                                    {"scenario", "temperature", "journal", "journal-sync", "profile", "history-turns", "robot-wait",
-                                    "failure-settle", "watchdog"});
+                                    "failure-settle", "watchdog", "live-finished-goals"});
   if (!args) throw ConfigError(args.error().message);
   auto loaded = scenario::load(args->get("scenario", "hardware_experiment"));
   if (!loaded) throw ConfigError(loaded.error().message);
@@ -49,6 +50,8 @@ int task_manager_main(int argc, char** argv) {
       static_cast<int64_t>(1000 * number_option(*args, "failure-settle", 1.5, 0, 60, "1.5")));
   options.brain.watchdog = std::chrono::milliseconds(
       static_cast<int64_t>(1000 * number_option(*args, "watchdog", 60, 0, 86400, "60")));
+  options.brain.live_finished_goals =
+      static_cast<size_t>(number_option(*args, "live-finished-goals", 10, 0, 100000, "10"));
   auto profile = task_manager::parse_profile(args->get("profile", "json"));
   if (!profile) throw ConfigError("--profile: " + profile.error().message);
   options.brain.profile = *profile;

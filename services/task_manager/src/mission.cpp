@@ -258,6 +258,45 @@ std::vector<const Step*> Mission::steps_of(const std::string& goal_id) const {
   return out;
 }
 
+bool Mission::retirable(const Goal& goal) const {
+  const TaskState state = goal_state(goal.id);
+  if (state != TASK_COMPLETED && state != TASK_CANCELLED && !goal.infeasible) return false;
+  return std::all_of(steps_.begin(), steps_.end(), [&](const Step& step) {
+    return step.goal != goal.id || is_terminal(step.state);
+  });
+}
+
+Mission::Retired Mission::retire_finished(std::size_t keep) {
+  Retired retired;
+  std::set<std::string> leaving;
+  std::size_t finished = 0;
+  for (auto goal = goals_.rbegin(); goal != goals_.rend(); ++goal) {  // the newest `keep` stay
+    if (retirable(*goal) && ++finished > keep) leaving.insert(goal->id);
+  }
+  if (leaving.empty()) return retired;
+  // A live step that waits on a leaving step or resumes a leaving goal keeps it.
+  for (const Step& step : steps_) {
+    if (is_terminal(step.state) || leaving.count(step.goal) > 0) continue;
+    leaving.erase(step.resumes);
+    for (const std::string& dependency : step.depends_on) {
+      if (const Step* needed = this->step(dependency)) leaving.erase(needed->goal);
+    }
+  }
+  if (leaving.empty()) return retired;
+  std::erase_if(steps_, [&](const Step& step) {
+    if (leaving.count(step.goal) == 0) return false;
+    retired.steps.push_back(step.id);
+    return true;
+  });
+  std::erase_if(goals_, [&](const Goal& goal) {
+    if (leaving.count(goal.id) == 0) return false;
+    retired.goals.push_back(goal.id);
+    return true;
+  });
+  retired_goals_ += retired.goals.size();
+  return retired;
+}
+
 Plan Mission::snapshot(const std::string& plan_id, uint32_t revision, const std::string& trigger,
                        const std::string& message) const {
   Plan plan;
@@ -265,6 +304,7 @@ Plan Mission::snapshot(const std::string& plan_id, uint32_t revision, const std:
   plan.revision(revision);
   plan.trigger(trigger);
   plan.message(message);
+  plan.retired_goals(static_cast<uint32_t>(retired_goals_));
   for (const Goal& g : goals_) {
     PlanGoal out;
     out.id(g.id);

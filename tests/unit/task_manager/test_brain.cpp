@@ -10,6 +10,7 @@
 #include <deque>
 
 #include "brain_fixture.h"
+#include "comuros/clock.h"
 #include "comuros/task_manager/records.h"
 
 namespace comuros::task_manager {
@@ -459,6 +460,90 @@ TEST_F(Fixture, WatchdogIgnoresFinishedStepsAndCanBeTurnedOff) {
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
   brain->on_tick();
   EXPECT_FALSE(ports.said("Watchdog")) << ports.chat_dump();
+}
+
+
+TEST_F(Fixture, ThePlanKeepsOnlyTheNewestFinishedGoalsAlsoAfterARestart) {
+  BrainOptions options;
+  options.live_finished_goals = 2;
+  start(options);
+  for (int i = 1; i <= 6; ++i) {
+    const std::string n = std::to_string(i);
+    ports.replies.push_back(plan_json("new1", "independent", {step_json("s1", "task", {"waffle"}, "go to p" + n, {}, "new1")}));
+    say("c" + n, "waffle go to p" + n);
+    status("t" + n, "waffle", TASK_COMPLETED);
+  }
+  ports.replies.push_back(plan_json("new1", "independent", {step_json("s1", "task", {"burger"}, "go to home", {}, "new1")}));
+  say("c7", "burger go home");  // g7 stays live: unfinished
+  const Plan live = ports.plans.back();
+  std::vector<std::string> goals;
+  for (const PlanGoal& goal : live.goals()) goals.push_back(goal.id());
+  EXPECT_EQ(goals, (std::vector<std::string>{"g5", "g6", "g7"}));
+  EXPECT_EQ(live.retired_goals(), 4u);
+  EXPECT_EQ(live.steps().size(), 3u);
+  const std::string context = ports.requests.back().context_json();
+  EXPECT_EQ(context.find("go to p1"), std::string::npos) << "a retired goal is not in the planning context";
+  start(options);  // as after kill -9: replaying the journal retires the same goals
+  const Plan recovered = ports.plans.back();
+  goals.clear();
+  for (const PlanGoal& goal : recovered.goals()) goals.push_back(goal.id());
+  EXPECT_EQ(goals, (std::vector<std::string>{"g5", "g6", "g7"}));
+  EXPECT_EQ(recovered.retired_goals(), 4u);
+  say("c3", "waffle go to p3");  // a retired goal's command is still known as accepted
+  EXPECT_EQ(ports.requests.size(), 7u);
+}
+
+
+TEST_F(Fixture, ACommandRightAfterAStepFinishedWaitsForTheRobotsStateFromAfterIt) {
+  ports.replies.push_back(plan_json("new1", "independent", {step_json("s1", "task", {"waffle"}, "go to bottle", {}, "new1")}));
+  say("c1", "waffle go to the bottle");
+  TaskStatus done;
+  done.task_id("t1");
+  done.robot("waffle");
+  done.state(TASK_COMPLETED);
+  done.stamp(wall_now_s());
+  brain->on_status(done);  // overtook the state that shows waffle at the bottle
+  ports.replies.push_back(plan_json("new1", "independent", {step_json("s1", "task", {"waffle"}, "go home", {}, "new1")}));
+  say("c2", "waffle go home");
+  EXPECT_EQ(ports.requests.size(), 1u) << "planned against the state from before the move";
+  RobotState moved;
+  moved.robot("waffle");
+  for (const auto& spec : testing::hardware().robots) {
+    if (spec.name == "waffle") moved.type(spec.type);
+  }
+  moved.mode("idle");
+  moved.available(true);
+  Pose2D at_bottle;
+  at_bottle.x(1.5);
+  moved.pose(at_bottle);
+  moved.stamp(done.stamp() - 1.0);  // an older state changes nothing
+  brain->on_robot_state(moved);
+  EXPECT_EQ(ports.requests.size(), 1u);
+  moved.stamp(done.stamp() + 0.001);
+  brain->on_robot_state(moved);
+  ASSERT_EQ(ports.requests.size(), 2u) << ports.chat_dump();
+  EXPECT_NE(ports.requests.back().context_json().find("1.5"), std::string::npos) << "planned from the fresh pose";
+  EXPECT_FALSE(ports.said("Waiting for")) << "a wait of milliseconds is not worth a chat message";
+}
+
+TEST_F(Fixture, TheWaitForAFreshStateIsBounded) {
+  BrainOptions options;
+  options.fresh_state_wait = std::chrono::milliseconds(30);
+  start(options);
+  ports.replies.push_back(plan_json("new1", "independent", {step_json("s1", "task", {"waffle"}, "go to bottle", {}, "new1")}));
+  say("c1", "waffle go to the bottle");
+  TaskStatus done;
+  done.task_id("t1");
+  done.robot("waffle");
+  done.state(TASK_COMPLETED);
+  done.stamp(wall_now_s());
+  brain->on_status(done);
+  ports.replies.push_back(plan_json("new1", "independent", {step_json("s1", "task", {"waffle"}, "go home", {}, "new1")}));
+  say("c2", "waffle go home");
+  EXPECT_EQ(ports.requests.size(), 1u);
+  std::this_thread::sleep_for(std::chrono::milliseconds(40));
+  brain->on_tick();
+  EXPECT_EQ(ports.requests.size(), 2u) << "planned with the last state once the wait is over";
 }
 
 }  // namespace

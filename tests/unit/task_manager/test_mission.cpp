@@ -182,5 +182,66 @@ TEST(Mission, SnapshotCarriesEveryGoalAndStep) {
   EXPECT_EQ(plan.steps()[0].goal(), "g1");
 }
 
+
+// Runs goal `robot task` to the end (dispatched, COMPLETED); returns its step id.
+std::string complete_one(Mission& mission, const std::string& robot, const std::string& task, const std::string& origin) {
+  const std::string id = mission.apply(single(robot, task), origin, false).front();
+  mission.mark_dispatched(id);
+  EXPECT_TRUE(mission.on_status(id, robot, TASK_COMPLETED, ""));
+  return id;
+}
+
+TEST(Mission, FinishedGoalsBeyondTheNewestKeptLeaveTheLiveMission) {
+  Mission mission;
+  for (int i = 0; i < 5; ++i) complete_one(mission, "waffle", "go to p" + std::to_string(i), "c" + std::to_string(i));
+  const auto retired = mission.retire_finished(2);
+  EXPECT_EQ(retired.goals, (std::vector<std::string>{"g1", "g2", "g3"}));
+  EXPECT_EQ(retired.steps, (std::vector<std::string>{"t1", "t2", "t3"}));
+  ASSERT_EQ(mission.goals().size(), 2u);
+  EXPECT_EQ(mission.goals()[0].id, "g4");
+  EXPECT_EQ(mission.steps().size(), 2u);
+  EXPECT_EQ(mission.retired_goals(), 3u);
+  EXPECT_EQ(mission.snapshot("m", 1, "", "").retired_goals(), 3u);
+  EXPECT_TRUE(mission.retire_finished(2).goals.empty()) << "nothing more to retire";
+  // Ids keep counting: a new goal never reuses a retired one's id.
+  EXPECT_EQ(mission.apply(single("waffle", "go home"), "c9", false).front(), "t6");
+  EXPECT_EQ(mission.goals().back().id, "g6");
+}
+
+TEST(Mission, UnfinishedAndFailedGoalsAndWhatLiveStepsNeedStay) {
+  Mission mission;
+  complete_one(mission, "burger", "go to a", "c1");                       // g1: finished, needed below
+  const std::string running = mission.apply(single("waffle", "go to b"), "c2", false).front();  // g2: running
+  mission.mark_dispatched(running);
+  ASSERT_TRUE(mission.on_status(running, "waffle", TASK_IN_PROGRESS, ""));
+  const std::string failing = mission.apply(single("robot_dog", "walk"), "c3", false).front();  // g3: FAILED
+  mission.mark_dispatched(failing);
+  ASSERT_TRUE(mission.on_status(failing, "robot_dog", TASK_FAILED, "fell"));
+  ProposedPlan waits;  // g4: a step that waits on g1's step
+  waits.goals.push_back({"new1", "after a", "sequential", "", {"s1"}});
+  waits.steps.push_back(step("s1", "burger", "go to c", {"t1"}));
+  mission.apply(waits, "c4", false);
+  ASSERT_EQ(mission.steps().back().depends_on, std::vector<std::string>{"t1"});
+  EXPECT_TRUE(mission.retire_finished(0).goals.empty())
+      << "g1 is needed by a pending step, g2 runs, g3 failed (waits for a replan), g4 is pending";
+  EXPECT_EQ(mission.goals().size(), 4u);
+}
+
+TEST(Mission, AGoalWithAnUnfinishedStepStaysEvenIfItsStateLooksFinished) {
+  Mission mission;
+  ProposedPlan plan;
+  plan.goals.push_back({"new1", "two robots", "independent", "", {"s1", "s2"}});
+  plan.steps.push_back(step("s1", "waffle", "go to a"));
+  plan.steps.push_back(step("s2", "burger", "stop", {}, "new1", STEP_STOP));
+  const auto ids = mission.apply(plan, "c1", false);
+  for (const auto& id : mission.ready_steps()) mission.mark_dispatched(id);
+  ASSERT_TRUE(mission.on_status(ids[0], "waffle", TASK_COMPLETED, ""));
+  EXPECT_TRUE(mission.retire_finished(0).goals.empty()) << "its stop has not been acknowledged";
+  ASSERT_TRUE(mission.on_status(ids[1], "burger", TASK_COMPLETED, ""));
+  EXPECT_EQ(mission.retire_finished(0).goals, std::vector<std::string>{"g1"});
+  EXPECT_TRUE(mission.goals().empty());
+  EXPECT_TRUE(mission.steps().empty());
+}
+
 }  // namespace
 }  // namespace comuros::task_manager

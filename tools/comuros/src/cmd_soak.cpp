@@ -216,7 +216,7 @@ int soak_command(int argc, char** argv) {
         const double t = now_s();
         if (interrupted || t >= round_deadline || t >= run_end) return false;
         if (t >= next_look) {
-          if (const auto plan = observer.plan()) stalls.observe(*plan, round, t);
+          if (const auto plan = observer.live_plan()) stalls.observe(*plan, round, t);
           next_look = t + 0.25;
         }
         std::this_thread::sleep_for(50ms);
@@ -284,7 +284,7 @@ int soak_command(int argc, char** argv) {
     result.rounds.push_back(std::move(record));
     if (result.rounds.back().outcome == "completed") std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int64_t>(config->round_pause_s * 1000.0)));
   }
-  if (const auto plan = observer.plan()) stalls.observe(*plan, current_round.load(), now_s());
+  if (const auto plan = observer.live_plan()) stalls.observe(*plan, current_round.load(), now_s());
   disruptor.stop();
   {
     std::lock_guard<std::mutex> lock(sampler_mutex);

@@ -17,7 +17,8 @@ using nlohmann::json;
 using namespace std::chrono_literals;
 
 json mission_json(const Plan& plan) {
-  json out = {{"revision", plan.revision()}, {"goals", json::array()}, {"tasks", json::array()}};
+  json out = {{"revision", plan.revision()}, {"retired_goals", plan.retired_goals()}, {"goals", json::array()},
+              {"tasks", json::array()}};
   for (const PlanGoal& goal : plan.goals()) {
     out["goals"].push_back({{"id", goal.id()}, {"text", goal.text()}, {"classification", goal.classification()},
                             {"assignees", goal.assignees()}, {"status", to_string(goal.state())},
@@ -51,6 +52,10 @@ int tasks_command(int argc, char** argv) {
   if (args->has("json")) {
     std::printf("%s\n", mission_json(*plan).dump(2).c_str());
     return 0;
+  }
+  if (plan->retired_goals() > 0) {
+    std::printf("(%u earlier finished goals are no longer listed; the task manager's journal keeps them)\n",
+                plan->retired_goals());
   }
   for (const PlanGoal& goal : plan->goals()) {
     std::printf("%-4s %-12s %-12s %s%s\n", goal.id().c_str(), to_string(goal.state()), goal.classification().c_str(),

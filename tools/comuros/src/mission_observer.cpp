@@ -22,10 +22,7 @@ MissionObserver::MissionObserver(dds::Participant& participant, std::function<vo
                        robots_[s.robot()] = s;
                      }),
       plan_reader_(participant, topics::kPlan,
-                   [this](const Plan& p) {
-                     std::lock_guard<std::mutex> lock(mutex_);
-                     if (!plan_ || p.revision() >= plan_->revision()) plan_ = p;
-                   }),
+                   [this](const Plan& p) { on_plan(p); }),
       world_reader_(participant, topics::kWorldState,
                     [this](const WorldState& w) {
                       std::lock_guard<std::mutex> lock(mutex_);
@@ -76,7 +73,36 @@ std::vector<ClassifiedEvent> MissionObserver::classified_events() const {
   return classified_;
 }
 
+void MissionObserver::on_plan(const Plan& p) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (plan_ && p.revision() < plan_->revision()) return;
+  if (plan_) {
+    std::set<std::string> live;
+    for (const PlanGoal& goal : p.goals()) live.insert(goal.id());
+    std::set<std::string> leaving;
+    for (const PlanGoal& goal : plan_->goals()) {
+      if (live.count(goal.id()) == 0 && p.retired_goals() > 0) {
+        leaving.insert(goal.id());
+        retired_goals_.push_back(goal);
+      }
+    }
+    for (const PlanStep& step : plan_->steps()) {
+      if (leaving.count(step.goal()) > 0) retired_steps_.push_back(step);
+    }
+  }
+  plan_ = p;
+}
+
 std::optional<Plan> MissionObserver::plan() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!plan_ || retired_goals_.empty()) return plan_;
+  Plan merged = *plan_;
+  merged.goals().insert(merged.goals().begin(), retired_goals_.begin(), retired_goals_.end());
+  merged.steps().insert(merged.steps().begin(), retired_steps_.begin(), retired_steps_.end());
+  return merged;
+}
+
+std::optional<Plan> MissionObserver::live_plan() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return plan_;
 }
@@ -103,6 +129,9 @@ std::vector<PlanGoal> MissionObserver::goals_of(const std::string& command_id) c
   std::lock_guard<std::mutex> lock(mutex_);
   std::vector<PlanGoal> goals;
   if (!plan_) return goals;
+  for (const PlanGoal& goal : retired_goals_) {
+    if (goal.origin() == command_id) goals.push_back(goal);
+  }
   for (const PlanGoal& goal : plan_->goals()) {
     if (goal.origin() == command_id) goals.push_back(goal);
   }

@@ -37,7 +37,11 @@ class MissionObserver {
   std::set<std::string> robots_with_state() const;
   std::map<std::string, RobotState> robots() const;
   std::vector<ClassifiedEvent> classified_events() const;
+  // The latest plan, with the goals (and their steps) that left the live plan
+  // since this observer started, as last seen (Mission::retire_finished).
   std::optional<Plan> plan() const;
+  // The latest plan as the task manager sent it (the live mission only).
+  std::optional<Plan> live_plan() const;
   std::optional<WorldState> world() const;
   std::vector<ChatRecord> chat() const;
   // The task manager's first "I could not plan ..." message (it tells the
@@ -50,12 +54,16 @@ class MissionObserver {
   std::vector<std::string> failed_checks(const scenario::Scenario& scenario) const;
 
  private:
+  void on_plan(const Plan& plan);
+
   mutable std::mutex mutex_;
   std::map<std::string, std::string> services_;  // name -> state
   std::map<std::string, std::set<long>> ready_pids_;  // name -> pids that said ready
   std::map<std::string, RobotState> robots_;
   std::vector<ClassifiedEvent> classified_;
   std::optional<Plan> plan_;
+  std::vector<PlanGoal> retired_goals_;
+  std::vector<PlanStep> retired_steps_;
   std::optional<WorldState> world_;
   std::vector<ChatRecord> chat_;
   std::set<std::string> chat_ids_;

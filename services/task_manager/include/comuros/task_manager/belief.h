@@ -30,6 +30,8 @@ class Belief {
 
   bool known(const std::string& robot) const;
   bool available(const std::string& robot) const;
+  // The stamp (the robot's clock) of its latest state; 0 if none.
+  double state_stamp(const std::string& robot) const;
   // Robots as the planner context wants them, with `busy`/`current_step` from the caller.
   nlohmann::json robots_json(const std::function<std::string(const std::string&)>& running_step) const;
   nlohmann::json objects_json() const;

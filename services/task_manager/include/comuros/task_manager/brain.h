@@ -77,6 +77,14 @@ struct BrainOptions {
   // robots' state) for this long is flagged in the chat and the plan and the
   // user is asked for help (watchdog.h). 0 = off.
   std::chrono::milliseconds watchdog{60000};
+  // Finished goals kept in the live mission (Mission::retire_finished): the
+  // rest leave the plan, the planning context and the task manager's memory.
+  std::size_t live_finished_goals = 10;
+  // A robot's state and its task status arrive on different topics, so a step's
+  // COMPLETED can overtake the state that shows its effect (the pose after the
+  // move). Planning waits until every robot that just finished a step has sent
+  // a state stamped after it (its agent publishes one at once), this long at most.
+  std::chrono::milliseconds fresh_state_wait{1000};
 };
 
 class BrainPorts {
@@ -155,10 +163,12 @@ class Brain {
   // Appends then applies; false (and a chat message) if the journal refused it.
   bool record(journal::Record record);
   void apply(const journal::Record& record);
+  void retire_finished_goals();
   void handle_pending(const journal::Record& record);
   void handle_pending_inputs();
   bool hold(const journal::Record& accepted);  // true: queued until the robots have reported
   bool waiting_for_robots() const;  // some robot never reported and the discovery wait is not over
+  bool waiting_for_fresh_states();  // a robot finished a step and its state since has not arrived (bounded)
   std::vector<std::string> unreported_robots() const;
   void resend_unacknowledged();
   void check_watchdog();
@@ -203,6 +213,11 @@ class Brain {
   std::chrono::steady_clock::time_point discovery_deadline_;
   bool told_waiting_ = false;
   std::map<std::string, std::chrono::steady_clock::time_point> last_sent_;  // "step/robot"
+  struct StaleState {
+    double status_stamp;  // the robot's clock: its state must be stamped at least this
+    std::chrono::steady_clock::time_point give_up;
+  };
+  std::map<std::string, StaleState> stale_states_;  // robot -> since its last terminal status
   struct SettlingFailure {
     journal::Trigger trigger;
     std::chrono::steady_clock::time_point due;

@@ -40,6 +40,8 @@ class Journal {
 
   // Records read at open, in order.
   const std::vector<journal::Record>& recovered() const { return recovered_; }
+  // Frees them once applied: a long mission's records must not stay in memory.
+  void release_recovered() { std::vector<journal::Record>().swap(recovered_); }
   // "" when the file was clean; otherwise what was dropped and why.
   const std::string& recovery_problem() const { return recovery_problem_; }
 

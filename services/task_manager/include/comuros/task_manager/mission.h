@@ -102,7 +102,21 @@ class Mission {
   const Goal* goal(const std::string& id) const;
   std::vector<const Step*> steps_of(const std::string& goal_id) const;  // not cancelled
 
-  // The whole mission as one Plan sample.
+  // Finished goals beyond the newest `keep` leave the live mission with their
+  // steps (the journal keeps them), so the Plan sample, the planning context
+  // and every scan here stay bounded however long the system runs. A goal
+  // leaves when it is COMPLETED, CANCELLED or infeasible, every one of its
+  // steps is finished, and no live step depends on them or resumes it. FAILED
+  // goals stay: they wait for a replan (a robot back, the user). Returns the
+  // ids of the goals and steps that left.
+  struct Retired {
+    std::vector<std::string> goals;
+    std::vector<std::string> steps;
+  };
+  Retired retire_finished(std::size_t keep);
+  uint64_t retired_goals() const { return retired_goals_; }
+
+  // The live mission as one Plan sample.
   Plan snapshot(const std::string& plan_id, uint32_t revision, const std::string& trigger,
                 const std::string& message) const;
 
@@ -110,11 +124,13 @@ class Mission {
   Step* find_step(const std::string& id);
   Goal* find_goal(const std::string& id);
   void on_step_finished(Step& step);
+  bool retirable(const Goal& goal) const;
 
   std::vector<Goal> goals_;
   std::vector<Step> steps_;
   int next_goal_ = 1;
   int next_step_ = 1;
+  uint64_t retired_goals_ = 0;
 };
 
 bool is_terminal(TaskState state);
