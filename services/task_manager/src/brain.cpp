@@ -506,8 +506,10 @@ void Brain::on_status(const TaskStatus& status) {
           step->id);
     }
   }
+  std::vector<std::string> human_calls;
+  dispatch_ready(human_calls);  // the next step goes out before the plan sample is written
+  call_humans(human_calls);
   publish_plan(status.robot() + " " + to_string(status.state()) + " " + status.task_id());
-  dispatch();
 }
 
 void Brain::on_robot_state(const RobotState& state) {
@@ -611,25 +613,42 @@ bool Brain::plan(const std::string& command, const json& events, const std::stri
   if (!record(plan_record(round.plan, trigger, replanning))) return false;
   std::vector<std::string> added;
   for (size_t i = before; i < mission_.steps().size(); ++i) added.push_back(mission_.steps()[i].id);
+  // The robots first: the chat and the plan sample are for watchers and can wait a moment.
+  std::vector<std::string> human_calls;
+  dispatch_ready(human_calls);
   say(render(added, round.plan, round.warnings), trigger);
+  call_humans(human_calls);
   publish_plan(round.plan.message);
-  dispatch();
   return true;
 }
 
-void Brain::dispatch() {
+bool Brain::dispatch_ready(std::vector<std::string>& human_calls) {
   bool changed = false;
   for (const std::string& id : mission_.ready_steps()) {
-    if (!record(dispatched_record(id))) return;
+    if (!record(dispatched_record(id))) return changed;
     changed = true;
     const Step* step = mission_.step(id);
     if (step->kind == STEP_HUMAN) {
-      say("Human help needed (" + step->id + "): " + step->task + ". Report done when finished.", step->id);
+      human_calls.push_back(step->id);
       continue;
     }
     for (const std::string& robot : step->assignees) send(*step, robot);
   }
-  if (changed) publish_plan("dispatched");
+  return changed;
+}
+
+void Brain::call_humans(const std::vector<std::string>& step_ids) {
+  for (const std::string& id : step_ids) {
+    const Step* step = mission_.step(id);
+    say("Human help needed (" + step->id + "): " + step->task + ". Report done when finished.", step->id);
+  }
+}
+
+void Brain::dispatch() {
+  std::vector<std::string> human_calls;
+  if (!dispatch_ready(human_calls)) return;
+  call_humans(human_calls);
+  publish_plan("dispatched");
 }
 
 void Brain::send(const Step& step, const std::string& robot) {

@@ -181,7 +181,11 @@ class Brain {
   void handle_due_failures(bool all);
   nlohmann::json take_failures_json(std::vector<std::string>& ids);
   bool plan(const std::string& command, const nlohmann::json& events, const std::string& trigger, bool replanning);
-  void dispatch();
+  // Records and sends every step that may start; human steps are returned (to
+  // ask for them in the chat at the right moment). True if any was dispatched.
+  bool dispatch_ready(std::vector<std::string>& human_calls);
+  void call_humans(const std::vector<std::string>& step_ids);
+  void dispatch();  // dispatch_ready, ask the humans, publish the plan
   void send(const Step& step, const std::string& robot);
   void robot_lost(const std::string& robot, const std::string& why);
   void robot_back(const std::string& robot);  // a lost robot reports again: replan failed goals
