@@ -588,6 +588,7 @@ bool Brain::plan(const std::string& command, const json& events, const std::stri
   const PlanningInput input = make_planning_input(scenario_, belief_, mission_, &history_, command, events);
   const Planner::MissionView view = mission_view(mission_);
   PlanningRound round = planner_.run(input, view, [this](const LlmRequest& request) {
+    make_durable();
     return ports_.ask_model(request, options_.planning_timeout);
   });
   const std::string what = command.empty() ? std::string("for the events") : "\"" + command + "\"";
@@ -663,6 +664,7 @@ void Brain::send(const Step& step, const std::string& robot) {
   assignment.stamp(wall_now_s());
   assignment.resumes(step.resumes);
   last_sent_[step.id + "/" + robot] = std::chrono::steady_clock::now();
+  make_durable();
   ports_.assign(assignment);
 }
 
@@ -685,6 +687,7 @@ void Brain::publish_plan(const std::string& message) {
     if (!flag.empty()) step.detail(step.detail().empty() ? flag : flag + "; " + step.detail());
   }
   plan.stamp(wall_now_s());
+  make_durable();
   ports_.publish(plan);
 }
 
@@ -698,7 +701,13 @@ void Brain::post(ChatRole role, const std::string& source, const std::string& te
   message.source(source);
   message.text(text);
   message.ref(ref);
+  make_durable();
   ports_.chat(message);
+}
+
+void Brain::make_durable() {
+  // The records are written already (a killed process loses none); this is for a power cut.
+  if (Status synced = journal_.sync(); !synced) spdlog::error("{}", synced.error().message);
 }
 
 std::string Brain::render(const std::vector<std::string>& step_ids, const ProposedPlan& plan,

@@ -199,9 +199,31 @@ Status Journal::append(journal::Record& record) {
     }
     written += static_cast<size_t>(n);
   }
-  if (sync_ == JournalSync::kEveryRecord && ::fdatasync(fd_) != 0) return io_error(path_, "cannot sync to disk");
+  if (sync_ == JournalSync::kEveryRecord) {
+    ++syncs_;
+    if (::fdatasync(fd_) != 0) return io_error(path_, "cannot sync to disk");
+  }
+  unsynced_ = sync_ == JournalSync::kBeforeEffects;
   last_seq_ = record.seq();
   return {};
+}
+
+Status Journal::sync() {
+  if (!unsynced_) return {};
+  ++syncs_;
+  if (::fdatasync(fd_) != 0) return io_error(path_, "cannot sync to disk");
+  unsynced_ = false;
+  return {};
+}
+
+Expected<JournalSync> parse_journal_sync(const std::string& text) {
+  if (text == "before-effects") return JournalSync::kBeforeEffects;
+  if (text == "every-record") return JournalSync::kEveryRecord;
+  if (text == "none") return JournalSync::kNone;
+  return make_error(ErrorCode::kInvalidArgument,
+                    "journal sync '" + text +
+                        "' is unknown: use before-effects (fdatasync before anything others see; the default), "
+                        "every-record (fdatasync per record) or none");
 }
 
 }  // namespace comuros::task_manager

@@ -1,4 +1,4 @@
-// comuros-task-manager --scenario SPEC [--journal FILE] [--journal-sync every-record|none]
+// comuros-task-manager --scenario SPEC [--journal FILE] [--journal-sync before-effects|every-record|none]
 //                      [--profile json|comuros-text] [--temperature T] [--history-turns N]
 //                      [--robot-wait SECONDS]   (hold planning until every robot reported, at most this long)
 //                      [--failure-settle SECONDS] (a failure's replan waits this long for the robot's event)
@@ -55,14 +55,11 @@ int task_manager_main(int argc, char** argv) {
   auto profile = task_manager::parse_profile(args->get("profile", "json"));
   if (!profile) throw ConfigError("--profile: " + profile.error().message);
   options.brain.profile = *profile;
-  const std::string sync = args->get("journal-sync", "every-record");
-  if (sync != "every-record" && sync != "none") {
-    throw ConfigError("--journal-sync '" + sync + "': use every-record (fdatasync per record) or none");
-  }
+  const auto sync = task_manager::parse_journal_sync(args->get("journal-sync", "before-effects"));
+  if (!sync) throw ConfigError("--journal-sync: " + sync.error().message);
   const std::filesystem::path journal_path =
       args->has("journal") ? std::filesystem::path(args->get("journal")) : task_manager::default_journal_path();
-  auto journal = task_manager::Journal::open(
-      journal_path, sync == "none" ? task_manager::JournalSync::kNone : task_manager::JournalSync::kEveryRecord);
+  auto journal = task_manager::Journal::open(journal_path, *sync);
   if (!journal) throw ConfigError(journal.error().message);
   if (!(*journal)->recovery_problem().empty()) spdlog::error("{}", (*journal)->recovery_problem());
   spdlog::info("journal {} ({} records recovered)", journal_path.string(), (*journal)->recovered().size());

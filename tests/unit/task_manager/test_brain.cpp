@@ -546,5 +546,67 @@ TEST_F(Fixture, TheWaitForAFreshStateIsBounded) {
   EXPECT_EQ(ports.requests.size(), 2u) << "planned with the last state once the wait is over";
 }
 
+
+// Every effect others see finds the journal on disk; far fewer fdatasyncs than records.
+struct DurabilityCheckingPorts : ScriptedPorts {
+  const Journal* journal = nullptr;
+  int effects_before_sync = 0;
+  void check() {
+    if (journal != nullptr && journal->unsynced()) ++effects_before_sync;
+  }
+  void assign(const TaskAssignment& a) override {
+    check();
+    ScriptedPorts::assign(a);
+  }
+  void chat(const ChatMessage& m) override {
+    check();
+    ScriptedPorts::chat(m);
+  }
+  void publish(const Plan& p) override {
+    check();
+    ScriptedPorts::publish(p);
+  }
+};
+
+TEST(BrainDurability, NothingLeavesTheTaskManagerBeforeItsRecordsAreOnDisk) {
+  const fs::path path = fs::temp_directory_path() / ("comuros-brain-durability-" + std::to_string(getpid()));
+  fs::remove(path);
+  {
+    auto journal = Journal::open(path, JournalSync::kBeforeEffects);
+    ASSERT_TRUE(journal) << journal.error().message;
+    DurabilityCheckingPorts ports;
+    ports.journal = journal->get();
+    Brain brain(testing::hardware(), BrainOptions{}, **journal, ports);
+    brain.recover();
+    for (const auto& spec : testing::hardware().robots) {
+      RobotState state;
+      state.robot(spec.name);
+      state.type(spec.type);
+      state.mode("idle");
+      state.available(true);
+      brain.on_robot_state(state);
+    }
+    ports.replies.push_back(plan_json("new1", "sequential",
+                                      {step_json("s1", "task", {"robot_dog"}, "sit", {}, "new1"),
+                                       step_json("s2", "task", {"waffle"}, "go to robot_dog", {"s1"}, "new1")}));
+    UserCommand command;
+    command.id("c1");
+    command.kind(COMMAND_SAY);
+    command.source("user");
+    command.text("load the dog");
+    brain.on_command(command);
+    for (const ChatMessage& message : std::vector<ChatMessage>(ports.chats)) brain.on_chat(message);  // journaled as seen
+    TaskStatus done;
+    done.task_id("t1");
+    done.robot("robot_dog");
+    done.state(TASK_COMPLETED);
+    brain.on_status(done);
+    ASSERT_EQ(ports.assigned("waffle"), std::vector<std::string>{"t2:go to robot_dog"}) << ports.chat_dump();
+    EXPECT_EQ(ports.effects_before_sync, 0);
+    EXPECT_LT((*journal)->syncs(), (*journal)->last_seq()) << "one fdatasync per batch, not per record";
+  }
+  fs::remove(path);
+}
+
 }  // namespace
 }  // namespace comuros::task_manager

@@ -50,6 +50,48 @@ TEST(Journal, RecordsSurviveReopenInOrder) {
   EXPECT_EQ(more.seq(), 4u);
 }
 
+TEST(Journal, BeforeEffectsWritesEachRecordAtOnceAndSyncsOnlyWhatIsNotOnDiskYet) {
+  TempJournal file;
+  {
+    auto journal = Journal::open(file.path, JournalSync::kBeforeEffects);
+    ASSERT_TRUE(journal) << journal.error().message;
+    for (const char* step : {"t1", "t2", "t3"}) {
+      auto record = dispatched_record(step);
+      ASSERT_TRUE((*journal)->append(record));
+    }
+    EXPECT_EQ((*journal)->syncs(), 0u) << "no fdatasync per record";
+    ASSERT_TRUE((*journal)->sync());
+    ASSERT_TRUE((*journal)->sync());
+    EXPECT_EQ((*journal)->syncs(), 1u) << "one for the three, none when nothing is new";
+    auto more = status_record("t1", "waffle", TASK_COMPLETED, "done");
+    ASSERT_TRUE((*journal)->append(more));
+    ASSERT_TRUE((*journal)->sync());
+    EXPECT_EQ((*journal)->syncs(), 2u);
+    auto unsynced = status_record("t2", "waffle", TASK_COMPLETED, "done");
+    ASSERT_TRUE((*journal)->append(unsynced));
+  }  // closed without a sync, as by kill -9: the records were written all the same
+  auto reopened = Journal::open(file.path, JournalSync::kNone);
+  ASSERT_TRUE(reopened) << reopened.error().message;
+  EXPECT_EQ((*reopened)->recovered().size(), 5u);
+}
+
+TEST(Journal, EveryRecordSyncsEachRecordAndTheSyncPolicyIsParsedWithAClearError) {
+  TempJournal file;
+  write_three(file.path);
+  auto journal = Journal::open(file.path, JournalSync::kEveryRecord);
+  ASSERT_TRUE(journal) << journal.error().message;
+  auto more = status_record("t1", "waffle", TASK_COMPLETED, "done");
+  ASSERT_TRUE((*journal)->append(more));
+  EXPECT_EQ((*journal)->syncs(), 1u);
+  EXPECT_EQ(*parse_journal_sync("before-effects"), JournalSync::kBeforeEffects);
+  EXPECT_EQ(*parse_journal_sync("every-record"), JournalSync::kEveryRecord);
+  EXPECT_EQ(*parse_journal_sync("none"), JournalSync::kNone);
+  const auto bad = parse_journal_sync("always");
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message.find("'always'"), std::string::npos) << bad.error().message;
+  EXPECT_NE(bad.error().message.find("before-effects"), std::string::npos) << bad.error().message;
+}
+
 TEST(Journal, TruncatedTailIsCutAndReported) {
   TempJournal file;
   write_three(file.path);

@@ -33,6 +33,7 @@
 #include "comuros/dds/writer.h"
 #include "comuros/ids.h"
 #include "comuros/service/args.h"
+#include "comuros/task_manager/journal.h"
 #include "mission_observer.h"
 #include "system_launcher.h"
 
@@ -44,7 +45,7 @@ using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 
 constexpr const char* kUsage =
-    "[--runs N] [--event-runs N] [--pings N] [--time-scale X] [--journal-sync every-record|none] [--logs DIR] "
+    "[--runs N] [--event-runs N] [--pings N] [--time-scale X] [--journal-sync before-effects|every-record|none] [--logs DIR] "
     "[--json FILE|-]";
 constexpr int kCommandHops = 7;
 constexpr int kEventHops = 7;
@@ -207,10 +208,10 @@ int bench_latency(int argc, char** argv) {
   } catch (const std::exception&) {
     return usage_error("--time-scale: a number (simulated time speed-up), got '" + args->get("time-scale") + "'");
   }
-  // The task manager's journal durability: every-record (its default) fdatasyncs each record.
-  const std::string journal_sync = args->get("journal-sync", "every-record");
-  if (journal_sync != "every-record" && journal_sync != "none") {
-    return usage_error("--journal-sync: every-record or none, got '" + journal_sync + "'");
+  // The task manager's journal durability (its default: before-effects).
+  const std::string journal_sync = args->get("journal-sync", "before-effects");
+  if (auto parsed = task_manager::parse_journal_sync(journal_sync); !parsed) {
+    return usage_error("--journal-sync: " + parsed.error().message);
   }
   const bench::MachineInfo machine = bench::machine_info();
   auto scenario = scenario::load("hardware_experiment");

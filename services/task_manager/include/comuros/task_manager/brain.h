@@ -192,6 +192,7 @@ class Brain {
   void finish(const std::string& input_id);
 
   void publish_plan(const std::string& message);
+  void make_durable();  // before every effect others see: the journal's records so far on disk
   void say(const std::string& text, const std::string& ref);
   void post(ChatRole role, const std::string& source, const std::string& text, const std::string& ref);
   std::string render(const std::vector<std::string>& step_ids, const ProposedPlan& plan,

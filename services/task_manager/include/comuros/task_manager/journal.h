@@ -12,9 +12,15 @@
 // copied to FILE.corrupt-<unix time> and cut from the journal, and
 // recovery_problem() says what happened, where, and what was kept.
 //
-// Sync policy: kEveryRecord (default) calls fdatasync after each record, so
-// an acknowledged record survives a power cut; kNone leaves it to the OS
-// (survives a killed process, not a power cut; for tests and benchmarks).
+// Every record is written (write(2)) before append returns, so it survives a
+// killed process in any policy. Sync policy, for a power cut:
+// - kBeforeEffects (default): sync() calls fdatasync if anything was appended
+//   since the last one; the task manager calls it before every effect others
+//   can see (an assignment, a chat message, a plan sample, a model request), so
+//   nothing anybody saw rests on an unsynced record, with one fdatasync per
+//   batch of records instead of one per record;
+// - kEveryRecord: fdatasync after each record;
+// - kNone: leaves it to the OS (tests and benchmarks).
 #pragma once
 
 #include <cstdint>
@@ -28,7 +34,10 @@
 
 namespace comuros::task_manager {
 
-enum class JournalSync { kEveryRecord, kNone };
+enum class JournalSync { kBeforeEffects, kEveryRecord, kNone };
+
+// "before-effects", "every-record" or "none"; an error says what is accepted.
+Expected<JournalSync> parse_journal_sync(const std::string& text);
 
 class Journal {
  public:
@@ -48,8 +57,12 @@ class Journal {
   // Sets seq and stamp, writes the frame, syncs per policy. On error nothing is
   // considered accepted (the caller must not act on the record).
   Status append(journal::Record& record);
+  // kBeforeEffects: makes every record appended so far durable (fdatasync), if any is not yet.
+  Status sync();
 
   uint64_t last_seq() const { return last_seq_; }
+  uint64_t syncs() const { return syncs_; }  // fdatasync calls so far
+  bool unsynced() const { return unsynced_; }  // kBeforeEffects: records appended since the last sync
   const std::filesystem::path& path() const { return path_; }
 
  private:
@@ -60,6 +73,8 @@ class Journal {
   JournalSync sync_;
   int fd_ = -1;
   uint64_t last_seq_ = 0;
+  bool unsynced_ = false;
+  uint64_t syncs_ = 0;
   std::vector<journal::Record> recovered_;
   std::string recovery_problem_;
 };
