@@ -462,7 +462,6 @@ TEST_F(Fixture, WatchdogIgnoresFinishedStepsAndCanBeTurnedOff) {
   EXPECT_FALSE(ports.said("Watchdog")) << ports.chat_dump();
 }
 
-
 TEST_F(Fixture, ThePlanKeepsOnlyTheNewestFinishedGoalsAlsoAfterARestart) {
   BrainOptions options;
   options.live_finished_goals = 2;
@@ -494,17 +493,24 @@ TEST_F(Fixture, ThePlanKeepsOnlyTheNewestFinishedGoalsAlsoAfterARestart) {
 }
 
 
-TEST_F(Fixture, ACommandRightAfterAStepFinishedWaitsForTheRobotsStateFromAfterIt) {
-  ports.replies.push_back(plan_json("new1", "independent", {step_json("s1", "task", {"waffle"}, "go to bottle", {}, "new1")}));
-  say("c1", "waffle go to the bottle");
+// Waffle's move is planned, dispatched and reported COMPLETED (stamped now), then
+// the next command comes before any state from after it. Returns the status.
+TaskStatus command_right_after_a_finished_move(Fixture& f) {
+  f.ports.replies.push_back(plan_json("new1", "independent", {step_json("s1", "task", {"waffle"}, "go to bottle", {}, "new1")}));
+  f.say("c1", "waffle go to the bottle");
   TaskStatus done;
   done.task_id("t1");
   done.robot("waffle");
   done.state(TASK_COMPLETED);
   done.stamp(wall_now_s());
-  brain->on_status(done);  // overtook the state that shows waffle at the bottle
-  ports.replies.push_back(plan_json("new1", "independent", {step_json("s1", "task", {"waffle"}, "go home", {}, "new1")}));
-  say("c2", "waffle go home");
+  f.brain->on_status(done);  // overtook the state that shows waffle at the bottle
+  f.ports.replies.push_back(plan_json("new1", "independent", {step_json("s1", "task", {"waffle"}, "go home", {}, "new1")}));
+  f.say("c2", "waffle go home");
+  return done;
+}
+
+TEST_F(Fixture, ACommandRightAfterAStepFinishedWaitsForTheRobotsStateFromAfterIt) {
+  const TaskStatus done = command_right_after_a_finished_move(*this);
   EXPECT_EQ(ports.requests.size(), 1u) << "planned against the state from before the move";
   RobotState moved;
   moved.robot("waffle");
@@ -530,16 +536,7 @@ TEST_F(Fixture, TheWaitForAFreshStateIsBounded) {
   BrainOptions options;
   options.fresh_state_wait = std::chrono::milliseconds(30);
   start(options);
-  ports.replies.push_back(plan_json("new1", "independent", {step_json("s1", "task", {"waffle"}, "go to bottle", {}, "new1")}));
-  say("c1", "waffle go to the bottle");
-  TaskStatus done;
-  done.task_id("t1");
-  done.robot("waffle");
-  done.state(TASK_COMPLETED);
-  done.stamp(wall_now_s());
-  brain->on_status(done);
-  ports.replies.push_back(plan_json("new1", "independent", {step_json("s1", "task", {"waffle"}, "go home", {}, "new1")}));
-  say("c2", "waffle go home");
+  command_right_after_a_finished_move(*this);
   EXPECT_EQ(ports.requests.size(), 1u);
   std::this_thread::sleep_for(std::chrono::milliseconds(40));
   brain->on_tick();
