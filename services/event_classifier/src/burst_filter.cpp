@@ -1,5 +1,6 @@
 #include "comuros/event_classifier/burst_filter.h"
 
+#include <algorithm>
 #include <cctype>
 
 namespace comuros::event_classifier {
@@ -24,7 +25,19 @@ std::string BurstFilter::signature(const RawEvent& event) {
   return "text:" + normalised;
 }
 
+void BurstFilter::forget_expired(double now_s) {
+  std::erase_if(last_seen_, [&](const auto& entry) { return now_s - entry.second >= options_.same_event_window_s; });
+  for (auto source = by_source_.begin(); source != by_source_.end();) {
+    auto& times = source->second;
+    while (!times.empty() && now_s - times.front() >= options_.rate_window_s) times.pop_front();
+    source = times.empty() ? by_source_.erase(source) : std::next(source);
+  }
+  // Amortised: the next clean-up when the live entries have doubled.
+  next_cleanup_at_ = std::max<std::size_t>(256, 2 * tracked());
+}
+
 Verdict BurstFilter::admit(const RawEvent& event, double now_s) {
+  if (tracked() >= next_cleanup_at_) forget_expired(now_s);
   const std::string key = signature(event);
   auto seen = last_seen_.find(key);
   if (seen != last_seen_.end() && now_s - seen->second < options_.same_event_window_s) {

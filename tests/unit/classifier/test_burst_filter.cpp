@@ -57,5 +57,19 @@ TEST(BurstFilter, AFloodingSourceIsRateLimitedOthersAreNot) {
   EXPECT_EQ(filter.admit(said("spammer", "event 100"), 20.0), Verdict::kAccept);
 }
 
+TEST(BurstFilter, AFloodOfDistinctTextsAndSourcesDoesNotGrowItsMemory) {
+  BurstFilter filter;  // windows of 10 s
+  std::size_t most = 0;
+  for (int i = 0; i < 20000; ++i) {  // 100 new events a second, each text and source new
+    const double now = 0.01 * i;
+    EXPECT_EQ(filter.admit(said("source-" + std::to_string(i), "event number " + std::to_string(i)), now), Verdict::kAccept);
+    most = std::max(most, filter.tracked());
+  }
+  // Inside the windows: 10 s x 100 events x (a signature + a source); at most twice that before a clean-up.
+  EXPECT_LE(most, 4u * 1000u + 256u) << "expired signatures and sources are dropped";
+  EXPECT_EQ(filter.admit(said("source-19999", "event number 19999"), 200.0), Verdict::kDuplicate)
+      << "what is still inside its window is kept";
+}
+
 }  // namespace
 }  // namespace comuros::event_classifier

@@ -29,8 +29,16 @@ class BurstFilter {
   // support) if any, else their normalised text.
   static std::string signature(const RawEvent& event);
 
+  // Signatures and sources it keeps times for: only those inside their windows
+  // (plus at most what arrived since the last clean-up), however long it runs
+  // and however many distinct texts or source names a flood brings.
+  std::size_t tracked() const { return last_seen_.size() + by_source_.size(); }
+
  private:
+  void forget_expired(double now_s);
+
   BurstFilterOptions options_;
+  std::size_t next_cleanup_at_ = 256;  // tracked() at which expired entries are dropped
   std::map<std::string, double> last_seen_;             // signature -> time
   std::map<std::string, std::deque<double>> by_source_;  // source -> recent times
 };
