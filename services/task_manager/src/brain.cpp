@@ -133,6 +133,7 @@ Brain::Brain(const scenario::Scenario& scenario, BrainOptions options, Journal& 
       ports_(ports),
       belief_(scenario),
       history_(options.history),
+      chat_log_(options.chat_kept),
       planner_(scenario, options),
       discovery_deadline_(std::chrono::steady_clock::now() + options.robot_discovery),
       watchdog_(options.watchdog) {}

@@ -4,6 +4,7 @@
 //                      [--failure-settle SECONDS] (a failure's replan waits this long for the robot's event)
 //                      [--watchdog SECONDS] (a step in progress without progress this long is flagged; 0 = off)
 //                      [--live-finished-goals N] (finished goals kept in the live plan; older ones leave it)
+//                      [--chat-kept N] (chat messages kept in memory for the chat interface)
 #include <spdlog/spdlog.h>
 
 #include "comuros/scenario/scenario.h"
@@ -36,7 +37,7 @@ int task_manager_main(int argc, char** argv) {
   using namespace comuros;
   auto args = service::Args::parse(argc, argv,
                                    {"scenario", "temperature", "journal", "journal-sync", "profile", "history-turns", "robot-wait",
-                                    "failure-settle", "watchdog", "live-finished-goals"});
+                                    "failure-settle", "watchdog", "live-finished-goals", "chat-kept"});
   if (!args) throw ConfigError(args.error().message);
   auto loaded = scenario::load(args->get("scenario", "hardware_experiment"));
   if (!loaded) throw ConfigError(loaded.error().message);
@@ -52,6 +53,7 @@ int task_manager_main(int argc, char** argv) {
       static_cast<int64_t>(1000 * number_option(*args, "watchdog", 60, 0, 86400, "60")));
   options.brain.live_finished_goals =
       static_cast<size_t>(number_option(*args, "live-finished-goals", 10, 0, 100000, "10"));
+  options.brain.chat_kept = static_cast<size_t>(number_option(*args, "chat-kept", 2000, 1, 1000000, "2000"));
   auto profile = task_manager::parse_profile(args->get("profile", "json"));
   if (!profile) throw ConfigError("--profile: " + profile.error().message);
   options.brain.profile = *profile;

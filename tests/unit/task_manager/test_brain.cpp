@@ -369,6 +369,27 @@ TEST_F(Fixture, TheChatIsJournaledAndServedInOrderAfterARestart) {
   EXPECT_NE(ports.requests[0].context_json().find("progress 5"), std::string::npos);
 }
 
+TEST_F(Fixture, TheChatKeptInMemoryIsBoundedAlsoAfterARestart) {
+  BrainOptions options;
+  options.chat_kept = 3;
+  start(options);
+  for (int n = 1; n <= 7; ++n) {
+    ChatMessage m;
+    m.id("robot-" + std::to_string(n));
+    m.role(CHAT_ROBOT);
+    m.source("waffle");
+    m.text("progress " + std::to_string(n));
+    brain->on_chat(m);
+  }
+  for (int restart = 0; restart < 2; ++restart) {
+    const ChatPage page = brain->chat_page(0, 100);
+    ASSERT_EQ(page.messages.size(), 3u);
+    EXPECT_EQ(page.messages[0].id(), "robot-5") << "the newest are kept";
+    EXPECT_EQ(page.last, 7u) << "positions do not change";
+    start(options);  // the journal keeps all 7; the restarted task manager keeps 3 again
+  }
+}
+
 TEST_F(Fixture, TextProfileReadsTheOriginalFormat) {
   BrainOptions options;
   options.profile = Profile::kComurosText;

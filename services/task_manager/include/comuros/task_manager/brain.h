@@ -80,6 +80,9 @@ struct BrainOptions {
   // Finished goals kept in the live mission (Mission::retire_finished): the
   // rest leave the plan, the planning context and the task manager's memory.
   std::size_t live_finished_goals = 10;
+  // Chat messages kept in memory for the chat interface's pages (the oldest go
+  // first; the journal keeps them all). The planner's history is `history`.
+  std::size_t chat_kept = 2000;
   // A robot's state and its task status arrive on different topics, so a step's
   // COMPLETED can overtake the state that shows its effect (the pose after the
   // move). Planning waits until every robot that just finished a step has sent
