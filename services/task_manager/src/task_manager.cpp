@@ -1,5 +1,6 @@
 #include "comuros/task_manager/task_manager.h"
 
+#include <malloc.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -96,6 +97,9 @@ void TaskManager::run() {
     }
   }
   brain_.recover();
+  // Replaying a long journal held every record at once; they are freed now: give
+  // the pages back instead of keeping the peak for the rest of the run (glibc).
+  malloc_trim(0);
   history_replier_ = std::make_unique<dds::Replier<ChatHistoryRequest, ChatHistoryReply>>(
       participant_, topics::kChatHistoryRequest, topics::kChatHistoryReply,
       [this](const ChatHistoryRequest& request, auto reply) { serve_chat_history(request, std::move(reply)); });
