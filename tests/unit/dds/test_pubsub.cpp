@@ -57,6 +57,52 @@ TEST(PubSub, LateJoinerGetsStateOfEveryInstanceBeyondTheDefaultLimitOfTen) {
   EXPECT_TRUE(eventually([&] { std::lock_guard<std::mutex> l(mutex); return robots.size() == 50; }, 10s));
 }
 
+// Task ids keep growing. Keyed by task, a robot's status writer refused its
+// 2001st task (Fast DDS's instance limit, qos.cpp) and readers dropped new
+// instances; keyed by robot, every status is delivered however many tasks
+// there are, and a late joiner gets each robot's recent ones.
+TEST(PubSub, TaskStatusesOfThousandsOfTasksAreAllDeliveredAndALateJoinerGetsTheRecentOnes) {
+  const auto isolation = testing::make_isolation();
+  dds::Participant participant(testing::participant_options(isolation, "statuses"));
+  std::mutex mutex;
+  std::set<std::string> received;
+  dds::Reader<TaskStatus> reader(participant, topics::kTaskStatus, [&](const TaskStatus& status) {
+    std::lock_guard<std::mutex> lock(mutex);
+    received.insert(status.robot() + "/" + status.task_id());
+  });
+  dds::Writer<TaskStatus> writer(participant, topics::kTaskStatus);
+  ASSERT_TRUE(writer.wait_for_readers(1, 5s));
+  constexpr int kTasks = 2300;
+  for (int i = 0; i < kTasks; ++i) {
+    for (const char* robot : {"waffle", "burger"}) {
+      TaskStatus status;
+      status.task_id("t" + std::to_string(i));
+      status.robot(robot);
+      status.state(TASK_COMPLETED);
+      ASSERT_TRUE(writer.write(status)) << robot << " task " << i;
+    }
+    if (i % 20 == 19) {  // at a robot's pace: a reader keeps the last 64 per robot it has not taken yet
+      const std::size_t sent = 2 * static_cast<std::size_t>(i + 1);
+      ASSERT_TRUE(eventually([&] { std::lock_guard<std::mutex> l(mutex); return received.size() == sent; }, 10s))
+          << "task " << i << ": received " << received.size() << " of " << sent;
+    }
+  }
+  EXPECT_TRUE(eventually([&] { std::lock_guard<std::mutex> l(mutex); return received.size() == 2 * kTasks; }, 20s))
+      << "received " << received.size() << " of " << 2 * kTasks;
+  dds::Participant late(testing::participant_options(isolation, "late-statuses"));
+  std::set<std::string> recent;
+  dds::Reader<TaskStatus> late_reader(late, topics::kTaskStatus, [&](const TaskStatus& status) {
+    std::lock_guard<std::mutex> lock(mutex);
+    recent.insert(status.robot() + "/" + status.task_id());
+  });
+  EXPECT_TRUE(eventually([&] { std::lock_guard<std::mutex> l(mutex); return recent.size() == 2 * 64; }, 10s))
+      << "got " << recent.size();
+  std::lock_guard<std::mutex> lock(mutex);
+  EXPECT_EQ(recent.count("waffle/t" + std::to_string(kTasks - 1)), 1u);
+  EXPECT_EQ(recent.count("burger/t" + std::to_string(kTasks - 64)), 1u);
+  EXPECT_EQ(recent.count("burger/t" + std::to_string(kTasks - 65)), 0u);
+}
+
 TEST(PubSub, PartitionsIsolate) {
   auto isolation = testing::make_isolation();
   dds::Participant a(testing::participant_options(isolation, "a"));

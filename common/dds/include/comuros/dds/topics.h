@@ -18,7 +18,9 @@ inline const TopicDef<ChatHistoryReply> kChatHistoryReply{"comuros/chat/history/
 inline const TopicDef<UserCommand> kUserCommand{"comuros/user_command", QosOptions::command(256)};
 inline const TopicDef<Plan> kPlan{"comuros/plan", QosOptions::state()};
 inline const TopicDef<TaskAssignment> kTaskAssignment{"comuros/task_assignment", QosOptions::command(64)};
-inline const TopicDef<TaskStatus> kTaskStatus{"comuros/task_status", QosOptions::state()};
+// Keyed per robot (one instance each, however many tasks): the last 64 per
+// robot reach a late joiner (a restarted task manager ignores those it applied).
+inline const TopicDef<TaskStatus> kTaskStatus{"comuros/task_status", QosOptions::history(64)};
 
 // Robots and services. Who is gone: a Reader's gone callback, when the
 // writer's participant is dropped after its lease (COMUROS_LEASE_MS).
