@@ -489,9 +489,14 @@ void Brain::on_robot_state(const RobotState& state) {
   handle_pending_inputs();
   if (!state.available()) {
     robot_lost(state.robot(), "reports it is not available (mode " + state.mode() + ")");
-  } else if (lost_.erase(state.robot()) > 0) {
+  } else if (lost_.erase(state.robot()) > 0 || waited_for(state.robot())) {
     robot_back(state.robot());
   }
+}
+
+bool Brain::waited_for(const std::string& robot) const {
+  return std::any_of(waiting_for_robots_.begin(), waiting_for_robots_.end(),
+                     [&](const auto& goal) { return goal.second.count(robot) > 0; });
 }
 
 void Brain::robot_back(const std::string& robot) {
@@ -499,14 +504,18 @@ void Brain::robot_back(const std::string& robot) {
   // those it found infeasible then (an existing goal replanned as "infeasible" keeps no steps and
   // stays PENDING, so it is not FAILED; found by `comuros soak`). Goals infeasible from the start
   // (`infeasible`) are not: nothing changed for them.
+  // And goals found infeasible while robots were away (waiting_for_robots_), also new ones:
+  // a command given while its robot was lost.
   std::vector<std::string> failed;
   for (const Goal& goal : mission_.goals()) {
-    if (goal.infeasible) continue;
     const TaskState state = mission_.goal_state(goal.id);
+    const bool waited = waiting_for_robots_.count(goal.id) > 0;
+    if (goal.infeasible && !waited) continue;
     const bool left_infeasible = state == TASK_PENDING && goal.classification == "infeasible" &&
                                  mission_.steps_of(goal.id).empty();
     if (state == TASK_FAILED || left_infeasible) failed.push_back(goal.id);
   }
+  for (const std::string& id : failed) waiting_for_robots_.erase(id);  // the replan notes them again if need be
   if (failed.empty()) return;
   journal::Record trigger;
   trigger.mutable_trigger()->set_id(unique_id("back"));
@@ -526,9 +535,12 @@ void Brain::on_robot_gone(const std::string& robot) {
 
 void Brain::robot_lost(const std::string& robot, const std::string& why) {
   if (lost_.count(robot) > 0) return;
-  const auto unfinished = mission_.unfinished_steps_of(robot);
-  if (unfinished.empty()) return;  // nothing depends on it
+  // Lost even with nothing to do: its step may have failed just before (the failure's
+  // replan, while it is away, then finds its goal infeasible), and that goal must be
+  // replanned when it is back (found by `comuros soak`).
   lost_.insert(robot);
+  const auto unfinished = mission_.unfinished_steps_of(robot);
+  if (unfinished.empty()) return;  // nothing depends on it now
   for (const std::string& id : unfinished) {
     const Step* step = mission_.step(id);
     if (step->dispatched && mission_.accepts_status(id, robot, TASK_FAILED)) {
@@ -572,13 +584,38 @@ bool Brain::plan(const std::string& command, const json& events, const std::stri
     say("The planner model had trouble before this plan: " + text::join(round.model_trouble, "; ") + ".", trigger);
   }
   const size_t before = mission_.steps().size();
+  const size_t goals_before = mission_.goals().size();
   if (!record(plan_record(round.plan, trigger, replanning))) return false;
   std::vector<std::string> added;
   for (size_t i = before; i < mission_.steps().size(); ++i) added.push_back(mission_.steps()[i].id);
   say(render(added, round.plan, round.warnings), trigger);
+  note_goals_waiting_for_robots(round.plan, goals_before, trigger);
   publish_plan(round.plan.message);
   dispatch();
   return true;
+}
+
+void Brain::note_goals_waiting_for_robots(const ProposedPlan& plan, size_t goals_before, const std::string& trigger) {
+  std::set<std::string> away;
+  for (const scenario::RobotSpec& robot : scenario_.robots) {
+    if (!belief_.available(robot.name)) away.insert(robot.name);
+  }
+  if (away.empty()) return;
+  std::vector<std::string> waiting;
+  auto note = [&](const Goal& goal) {
+    if (goal.classification != "infeasible" || !mission_.steps_of(goal.id).empty()) return;
+    waiting_for_robots_[goal.id] = away;
+    waiting.push_back(goal.id);
+  };
+  for (const ProposedGoal& proposed : plan.goals) {
+    if (const Goal* existing = mission_.goal(proposed.id)) note(*existing);  // new goals: below
+  }
+  for (size_t i = goals_before; i < mission_.goals().size(); ++i) note(mission_.goals()[i]);
+  if (waiting.empty()) return;
+  const std::vector<std::string> robots(away.begin(), away.end());
+  say("Goal(s) " + text::join(waiting, ", ") + " wait for " + text::join(robots, ", ") +
+          " to be available again; I replan them then. Tell me if you want something else instead.",
+      trigger);
 }
 
 void Brain::dispatch() {

@@ -48,6 +48,8 @@ std::vector<std::string> Mission::apply(const ProposedPlan& plan, const std::str
       }
       goal_ids[proposed.id] = proposed.id;  // an existing goal, replanned: its class may change
       if (!proposed.classification.empty()) existing->classification = proposed.classification;
+      // Infeasible when asked (its robot was away), feasible now: its new steps decide its state.
+      existing->infeasible = existing->infeasible && existing->classification == "infeasible";
       existing->reason = proposed.reason;
       continue;
     }
@@ -84,6 +86,13 @@ std::vector<std::string> Mission::apply(const ProposedPlan& plan, const std::str
     for (const std::string& member : step.assignees) step.member_states[member] = TASK_PENDING;
     added_ids.push_back(step.id);
     steps_.push_back(std::move(step));
+  }
+  for (const ProposedGoal& proposed : plan.goals) {
+    Goal* named = find_goal(goal_ids[proposed.id]);
+    const bool given_steps = std::any_of(plan.steps.begin(), plan.steps.end(), [&](const ProposedStep& s) {
+      return s.goal == proposed.id || s.resumes == proposed.id;
+    });
+    if (named != nullptr) named->holds = !given_steps && named->classification != "infeasible";
   }
   for (Goal& g : goals_) {
     std::set<std::string> assignees(g.assignees.begin(), g.assignees.end());
@@ -207,7 +216,7 @@ TaskState Mission::goal_state(const std::string& goal_id) const {
   if (g == nullptr || g->cancelled) return TASK_CANCELLED;
   if (g->infeasible) return TASK_FAILED;
   const auto steps = steps_of(goal_id);
-  if (steps.empty()) return TASK_PENDING;
+  if (steps.empty()) return g->holds ? TASK_COMPLETED : TASK_PENDING;
   bool all_completed = true;
   bool any_running = false;
   bool any_interrupted = false;

@@ -42,16 +42,23 @@ bool asks_to_repeat(const std::string& command) {
 Verification verify_plan(const ProposedPlan& plan, const json& context, const std::string& command) {
   Verification out;
   std::map<std::string, std::string> goal_status;
+  std::map<std::string, std::string> goal_request;  // goal id -> its normalized text
   for (const json& goal : context.value("goals", json::array())) {
     goal_status[goal.value("id", std::string())] = goal.value("status", std::string());
+    goal_request[goal.value("id", std::string())] = normalized_task(goal.value("text", std::string()));
   }
   // Completed work: steps COMPLETED within goals that are COMPLETED.
-  std::map<std::string, std::string> completed_tasks;  // normalized task -> step id
+  struct CompletedStep {
+    std::string id;
+    std::string request;  // its goal's normalized text
+  };
+  std::multimap<std::string, CompletedStep> completed_tasks;  // normalized task -> steps
   for (const json& step : context.value("steps", json::array())) {
     if (step.value("status", std::string()) != "COMPLETED" || step.value("kind", std::string("task")) != "task") continue;
     auto goal = goal_status.find(step.value("goal", std::string()));
     if (goal == goal_status.end() || goal->second != "COMPLETED") continue;
-    completed_tasks.emplace(normalized_task(step.value("task", std::string())), step.value("id", std::string()));
+    completed_tasks.emplace(normalized_task(step.value("task", std::string())),
+                            CompletedStep{step.value("id", std::string()), goal_request[goal->first]});
   }
   std::set<std::string> unavailable;
   for (const json& robot : context.value("robots", json::array())) {
@@ -100,10 +107,16 @@ Verification verify_plan(const ProposedPlan& plan, const json& context, const st
     // A step of a goal the user just asked for is what the user wants; elsewhere it must not redo work.
     const bool for_new_goal = !command.empty() && !step.goal.empty() && goal_status.count(step.goal) == 0;
     if (step.kind == STEP_TASK && !repeat && !for_new_goal) {
-      auto done = completed_tasks.find(normalized_task(step.task));
-      if (done != completed_tasks.end()) {
-        out.errors.push_back(what + " redoes completed step " + done->second +
+      // A goal the user asked for again (same text as a finished one: the soak's
+      // alternating rounds, "carry it to (4, 0)" every other time) may redo that
+      // goal's steps when it is replanned, as it could when it was planned.
+      const bool unfinished_goal = status != goal_status.end() && status->second != "COMPLETED";
+      const auto [first, last] = completed_tasks.equal_range(normalized_task(step.task));
+      for (auto done = first; done != last; ++done) {
+        if (unfinished_goal && done->second.request == goal_request[step.goal]) continue;
+        out.errors.push_back(what + " redoes completed step " + done->second.id +
                              " (the user did not ask to repeat it; leave completed work alone)");
+        break;
       }
     }
   }

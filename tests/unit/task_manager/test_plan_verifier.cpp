@@ -101,6 +101,41 @@ TEST(PlanVerifier, CompletedTaskRedoneIsRejectedUnlessAsked) {
   EXPECT_FALSE(mentions(verify_plan(repeat, context, "repeat the earlier task").errors, "redoes"));
 }
 
+// Found by `comuros soak` (docs/reliability.md, "Soak"): the rounds ask for the same carry
+// every other time; a replan of a later round's goal (its robot lost and back) that resumed
+// the carry was rejected as redoing round 1's completed step, and the goal was left stranded.
+TEST(PlanVerifier, AGoalAskedForAgainMayRedoTheStepsOfTheFinishedOneWhenReplanned) {
+  const std::string carry = "robot_dog carry the green object on your back to (4, 0)";
+  Mission mission;
+  ProposedPlan round1;
+  round1.goals.push_back({"new1", carry, "independent", "", {"s1"}});
+  round1.steps.push_back(task("s1", "robot_dog", "resume carry green_object to (4,0)"));
+  mission.apply(round1, "c1", false);
+  mission.mark_dispatched("t1");
+  mission.on_status("t1", "robot_dog", TASK_COMPLETED, "");
+  ProposedPlan later;  // the same request again, and another goal
+  later.goals.push_back({"new1", carry, "independent", "", {"s1"}});
+  later.goals.push_back({"new2", "waffle go to the bottle", "independent", "", {"s2"}});
+  later.steps.push_back(task("s1", "robot_dog", "carry green_object to (4,0)"));
+  later.steps.push_back(task("s2", "waffle", "go to bottle"));
+  mission.apply(later, "c2", false);
+  mission.mark_dispatched("t2");
+  mission.mark_dispatched("t3");
+  mission.on_status("t2", "robot_dog", TASK_FAILED, "robot robot_dog is lost");
+  const nlohmann::json context = testing::start_context(mission);
+  ProposedPlan replan;
+  replan.goals.push_back({"g2", carry, "independent", "", {"s1"}});
+  replan.steps.push_back(task("s1", "robot_dog", "resume carry green_object to (4,0)", {}, "g2"));
+  replan.steps.back().resumes = "g2";
+  const Verification same = verify_plan(replan, context, "");
+  EXPECT_FALSE(mentions(same.errors, "redoes")) << joined(same.errors);
+  // Another goal's request does not make that work wanted again.
+  ProposedPlan other;
+  other.steps.push_back(task("s1", "robot_dog", "resume carry green_object to (4,0)", {}, "g3"));
+  EXPECT_TRUE(mentions(verify_plan(other, context, "").errors, "redoes completed step t1"))
+      << joined(verify_plan(other, context, "").errors);
+}
+
 TEST(PlanVerifier, TeamAndHumanStepsMustBeWellFormed) {
   ProposedStep team = task("s1", "waffle", "carry the box together");
   team.assignees = {"waffle", "waffle"};

@@ -175,6 +175,10 @@ class Brain {
   void send(const Step& step, const std::string& robot);
   void robot_lost(const std::string& robot, const std::string& why);
   void robot_back(const std::string& robot);  // a lost robot reports again: replan failed goals
+  bool waited_for(const std::string& robot) const;  // a goal waits for this robot (waiting_for_robots_)
+  // After a plan: its infeasible goals without steps, found while robots were away,
+  // wait for them (replanned by robot_back); the chat says so.
+  void note_goals_waiting_for_robots(const ProposedPlan& plan, size_t goals_before, const std::string& trigger);
   void finish(const std::string& input_id);
 
   void publish_plan(const std::string& message);
@@ -198,7 +202,8 @@ class Brain {
   std::set<std::string> seen_inputs_;   // command, event and trigger ids
   std::set<std::string> handled_;       // inputs fully handled
   std::map<std::string, int> failure_replans_;  // goal -> automatic replans after failures
-  std::set<std::string> lost_;          // robots currently lost
+  std::set<std::string> lost_;          // robots currently lost (also those that had nothing to do)
+  std::map<std::string, std::set<std::string>> waiting_for_robots_;  // goal -> robots away when it was found infeasible
   std::vector<journal::Record> pending_;  // accepted inputs held until the robots have reported
   std::chrono::steady_clock::time_point discovery_deadline_;
   bool told_waiting_ = false;

@@ -40,6 +40,9 @@ struct Goal {
   std::vector<std::string> assignees;
   bool infeasible = false;
   bool cancelled = false;
+  // The last plan that named it gave it no steps and did not find it infeasible:
+  // nothing is left to do ("already satisfied"), so without steps it is COMPLETED.
+  bool holds = false;
 };
 
 // A plan as proposed by the model, already checked (plan_reader.h): ids are
@@ -72,7 +75,9 @@ class Mission {
   // Adds the plan. With `supersede`, steps of earlier revisions that have not
   // started are cancelled (replanning replaces them), and so are FAILED steps
   // of goals the plan takes up again. Goals in plan.cancel_goals are cancelled
-  // with their unfinished steps. Returns the new step ids.
+  // with their unfinished steps. A goal the plan names without steps and not
+  // infeasible holds already (COMPLETED unless it has steps); an infeasible goal
+  // the plan finds feasible is no longer infeasible. Returns the new step ids.
   std::vector<std::string> apply(const ProposedPlan& plan, const std::string& origin, bool supersede);
 
   // Steps that may start now: dependencies COMPLETED; STOP steps at once;

@@ -4,7 +4,8 @@
 //    no step goes to a robot that is not available (lost);
 //  - infeasible goals have no steps; nothing serves or resumes a goal that is
 //    COMPLETED, and no step repeats a COMPLETED step's task unless the command
-//    asks to repeat ("again", "repeat", "redo", "once more");
+//    asks to repeat ("again", "repeat", "redo", "once more") or the step's goal
+//    asks for the same as the completed step's goal (a request made again);
 //  - capability and morphology (payload, reach, posture such as "the dog must
 //    be sitting to be loaded") by simulating the steps against the symbolic
 //    model (comuros/planning/plan_check.h).

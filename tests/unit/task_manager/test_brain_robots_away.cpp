@@ -1,0 +1,101 @@
+// Goals whose robot went away (agent or driver killed) and came back: each one
+// is replanned when the robot is back, or ends, and is never left without steps
+// and without a word. Found by `comuros soak` with only agent and driver kills
+// (docs/reliability.md, "Soak": rounds 11 and 12 of seed 77).
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "brain_fixture.h"
+
+namespace comuros::task_manager {
+namespace {
+
+RobotState unavailable(const std::string& robot) {
+  RobotState state;
+  state.robot(robot);
+  state.type(robot);
+  state.mode("offline");
+  state.available(false);
+  return state;
+}
+
+// Round 12: robot_dog's agent was killed while it had nothing to do (so it was not
+// "lost" with work), the round's carry was planned meanwhile as infeasible ("robot_dog
+// is not available") and stayed FAILED after the dog was back.
+TEST_F(Fixture, ACommandPlannedWhileItsIdleRobotWasAwayIsPlannedAgainWhenTheRobotIsBack) {
+  brain->on_robot_gone("robot_dog");  // idle: nothing to replan, nothing said
+  ports.replies.push_back(plan_json("new1", "infeasible", {}, "robot_dog is not available",
+                                    "robot_dog carry the green object to (4, 0)"));
+  say("c1", "robot_dog carry the green object to (4, 0)");
+  ASSERT_EQ(ports.requests.size(), 1u) << ports.chat_dump();
+  EXPECT_EQ(brain->mission().goal_state("g1"), TASK_FAILED);
+  EXPECT_TRUE(ports.said("Goal(s) g1 wait for robot_dog to be available again")) << ports.chat_dump();
+  ports.replies.push_back(plan_json("g1", "independent",
+                                    {step_json("s1", "task", {"robot_dog"}, "carry green_object to (4,0)", {}, "g1")}));
+  report_robot_states();  // robot_dog's agent is back
+  EXPECT_TRUE(ports.said("Robot robot_dog is back; replanning the failed goal(s) g1")) << ports.chat_dump();
+  ASSERT_EQ(ports.requests.size(), 2u) << ports.chat_dump();
+  EXPECT_EQ(ports.assigned("robot_dog"), std::vector<std::string>{"t1:carry green_object to (4,0)"});
+  EXPECT_EQ(brain->mission().goal_state("g1"), TASK_IN_PROGRESS) << "feasible now: its steps decide";
+  status("t1", "robot_dog", TASK_COMPLETED);
+  EXPECT_EQ(brain->mission().goal_state("g1"), TASK_COMPLETED);
+  report_robot_states();  // nothing waits any more: no further replan
+  EXPECT_EQ(ports.requests.size(), 2u) << ports.chat_dump();
+}
+
+// A driver killed mid-step: the agent reports the step FAILED, then goes quiet. The
+// failure's replan (after its settle time) finds the goal infeasible with the robot away;
+// the robot had no unfinished step when it was lost, so it was never "back" either.
+TEST_F(Fixture, ARobotLostJustAfterItsStepFailedHasItsGoalReplannedWhenBack) {
+  BrainOptions options;
+  options.failure_settle = std::chrono::milliseconds(30);
+  start(options);
+  ports.replies.push_back(plan_json("new1", "independent", {step_json("s1", "task", {"waffle"}, "go to bottle", {}, "new1")}));
+  say("c1", "waffle go to the bottle");
+  status("t1", "waffle", TASK_IN_PROGRESS);
+  status("t1", "waffle", TASK_FAILED, "failed: the driver of waffle went away during go_to");
+  brain->on_robot_state(unavailable("waffle"));
+  std::this_thread::sleep_for(std::chrono::milliseconds(40));
+  ports.replies.push_back(plan_json("g1", "infeasible", {}, "waffle is not available", "waffle go to the bottle"));
+  brain->on_tick();  // the failure's replan, without waffle
+  ASSERT_EQ(ports.requests.size(), 2u) << ports.chat_dump();
+  EXPECT_EQ(brain->mission().goal_state("g1"), TASK_PENDING);
+  ports.replies.push_back(plan_json("g1", "independent", {step_json("s1", "task", {"waffle"}, "go to bottle", {}, "g1")}));
+  report_robot_states();  // the driver is back: waffle is available again
+  EXPECT_TRUE(ports.said("Robot waffle is back")) << ports.chat_dump();
+  ASSERT_EQ(ports.requests.size(), 3u) << ports.chat_dump();
+  EXPECT_EQ(ports.assigned("waffle").back(), "t2:go to bottle") << ports.chat_dump();
+}
+
+// Round 11 (second half): the goal's robot was back, and the replan found nothing left
+// to do (the work had been done meanwhile: "already satisfied"). The goal had no steps
+// and stayed PENDING for ever.
+TEST_F(Fixture, AGoalThatAReplanFindsAlreadyDoneIsCompleted) {
+  ports.replies.push_back(plan_json("new1", "independent",
+                                    {step_json("s1", "task", {"robot_dog"}, "carry green_object to (4,0)", {}, "new1")}));
+  say("c1", "robot_dog carry the green object to (4, 0)");
+  status("t1", "robot_dog", TASK_IN_PROGRESS);
+  ports.replies.push_back(plan_json("g1", "infeasible", {}, "robot_dog is not available",
+                                    "robot_dog carry the green object to (4, 0)"));
+  brain->on_robot_gone("robot_dog");
+  ASSERT_EQ(brain->mission().goal_state("g1"), TASK_PENDING) << ports.chat_dump();
+  ports.replies.push_back(plan_json("g1", "independent", {}, "already satisfied", "robot_dog carry the green object to (4, 0)"));
+  report_robot_states();
+  ASSERT_EQ(ports.requests.size(), 3u) << ports.chat_dump();
+  EXPECT_EQ(brain->mission().goal_state("g1"), TASK_COMPLETED) << ports.chat_dump();
+  ASSERT_FALSE(ports.plans.empty());
+  EXPECT_EQ(ports.plans.back().goals().at(0).state(), TASK_COMPLETED);
+}
+
+// The same for a new command: a goal planned without steps because it holds already.
+TEST_F(Fixture, ACommandThatHoldsAlreadyIsCompletedAtOnce) {
+  ports.replies.push_back(plan_json("new1", "independent", {}, "already satisfied", "waffle go to (0, 1.2)"));
+  say("c1", "waffle go to (0, 1.2)");
+  ASSERT_EQ(ports.requests.size(), 1u) << ports.chat_dump();
+  EXPECT_EQ(brain->mission().goal_state("g1"), TASK_COMPLETED);
+  EXPECT_TRUE(ports.assignments.empty());
+}
+
+}  // namespace
+}  // namespace comuros::task_manager
