@@ -501,18 +501,17 @@ bool Brain::waited_for(const std::string& robot) const {
 
 void Brain::robot_back(const std::string& robot) {
   // The replan while it was gone may have failed goals only it can do: look at them again. Also
-  // those it found infeasible then (an existing goal replanned as "infeasible" keeps no steps and
-  // stays PENDING, so it is not FAILED; found by `comuros soak`). Goals infeasible from the start
-  // (`infeasible`) are not: nothing changed for them.
-  // And goals found infeasible while robots were away (waiting_for_robots_), also new ones:
-  // a command given while its robot was lost.
+  // those it found infeasible then (an existing goal replanned as "infeasible" gets no steps and
+  // is PENDING whatever its earlier steps did, so it is not FAILED; found by `comuros soak`).
+  // Goals infeasible from the start (`infeasible`) only if they were found so while robots were
+  // away (waiting_for_robots_: a command given while its robot was lost); for the others nothing
+  // changed.
   std::vector<std::string> failed;
   for (const Goal& goal : mission_.goals()) {
     const TaskState state = mission_.goal_state(goal.id);
     const bool waited = waiting_for_robots_.count(goal.id) > 0;
     if (goal.infeasible && !waited) continue;
-    const bool left_infeasible = state == TASK_PENDING && goal.classification == "infeasible" &&
-                                 mission_.steps_of(goal.id).empty();
+    const bool left_infeasible = state == TASK_PENDING && goal.classification == "infeasible";
     if (state == TASK_FAILED || left_infeasible) failed.push_back(goal.id);
   }
   for (const std::string& id : failed) waiting_for_robots_.erase(id);  // the replan notes them again if need be
@@ -603,7 +602,8 @@ void Brain::note_goals_waiting_for_robots(const ProposedPlan& plan, size_t goals
   if (away.empty()) return;
   std::vector<std::string> waiting;
   auto note = [&](const Goal& goal) {
-    if (goal.classification != "infeasible" || !mission_.steps_of(goal.id).empty()) return;
+    const TaskState state = mission_.goal_state(goal.id);
+    if (goal.classification != "infeasible" || (state != TASK_PENDING && state != TASK_FAILED)) return;
     waiting_for_robots_[goal.id] = away;
     waiting.push_back(goal.id);
   };

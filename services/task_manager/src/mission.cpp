@@ -216,10 +216,10 @@ TaskState Mission::goal_state(const std::string& goal_id) const {
   if (g == nullptr || g->cancelled) return TASK_CANCELLED;
   if (g->infeasible) return TASK_FAILED;
   const auto steps = steps_of(goal_id);
-  if (steps.empty()) return g->holds ? TASK_COMPLETED : TASK_PENDING;
   bool all_completed = true;
   bool any_running = false;
   bool any_interrupted = false;
+  bool any_live = false;
   for (const Step* step : steps) {
     if (step->state == TASK_FAILED) return TASK_FAILED;
     all_completed = all_completed && step->state == TASK_COMPLETED;
@@ -227,7 +227,12 @@ TaskState Mission::goal_state(const std::string& goal_id) const {
     any_running = any_running || (step->kind != STEP_STOP && (step->state == TASK_IN_PROGRESS ||
                                                               (step->dispatched && step->state == TASK_PENDING)));
     any_interrupted = any_interrupted || step->state == TASK_INTERRUPTED;
+    any_live = any_live || !is_terminal(step->state);
   }
+  // Replanned as infeasible (its robot away): the steps it finished before do not finish it.
+  if (!any_live && g->classification == "infeasible") return TASK_PENDING;
+  if (!any_live && g->holds) return TASK_COMPLETED;
+  if (steps.empty()) return TASK_PENDING;
   if (all_completed) return TASK_COMPLETED;
   if (any_running) return TASK_IN_PROGRESS;
   if (any_interrupted) return TASK_INTERRUPTED;

@@ -88,6 +88,31 @@ TEST_F(Fixture, AGoalThatAReplanFindsAlreadyDoneIsCompleted) {
   EXPECT_EQ(ports.plans.back().goals().at(0).state(), TASK_COMPLETED);
 }
 
+// A goal whose first step was done before its robot was lost: the replan without the robot
+// found it infeasible and replaced the failed step; the completed step alone made the goal
+// COMPLETED (the soak's round 1, whose steps were interrupted by the fall, showed INTERRUPTED),
+// and robot_back, looking for goals without steps, never replanned it.
+TEST_F(Fixture, AGoalWithDoneStepsFoundInfeasibleWhileItsRobotIsLostWaitsAndIsReplannedWhenBack) {
+  ports.replies.push_back(plan_json("new1", "sequential",
+                                    {step_json("s1", "task", {"robot_dog"}, "go to (1,0)", {}, "new1"),
+                                     step_json("s2", "task", {"robot_dog"}, "carry green_object to (4,0)", {"s1"}, "new1")}));
+  say("c1", "robot_dog go to (1, 0), then carry the green object to (4, 0)");
+  status("t1", "robot_dog", TASK_COMPLETED);
+  status("t2", "robot_dog", TASK_IN_PROGRESS);
+  ports.replies.push_back(plan_json("g1", "infeasible", {}, "robot_dog is not available",
+                                    "robot_dog go to (1, 0), then carry the green object to (4, 0)"));
+  brain->on_robot_gone("robot_dog");
+  ASSERT_EQ(ports.requests.size(), 2u) << ports.chat_dump();
+  EXPECT_EQ(brain->mission().goal_state("g1"), TASK_PENDING) << "not done: its last step never ran";
+  EXPECT_TRUE(ports.said("Goal(s) g1 wait for robot_dog")) << ports.chat_dump();
+  ports.replies.push_back(plan_json("g1", "sequential", {step_json("s1", "task", {"robot_dog"}, "carry green_object to (4,0)", {}, "g1")}));
+  report_robot_states();
+  ASSERT_EQ(ports.requests.size(), 3u) << ports.chat_dump();
+  EXPECT_EQ(ports.assigned("robot_dog").back(), "t3:carry green_object to (4,0)");
+  status("t3", "robot_dog", TASK_COMPLETED);
+  EXPECT_EQ(brain->mission().goal_state("g1"), TASK_COMPLETED);
+}
+
 // The same for a new command: a goal planned without steps because it holds already.
 TEST_F(Fixture, ACommandThatHoldsAlreadyIsCompletedAtOnce) {
   ports.replies.push_back(plan_json("new1", "independent", {}, "already satisfied", "waffle go to (0, 1.2)"));
