@@ -13,8 +13,9 @@
 // Replanning triggers: relevant events, user commands (interrupts, changed
 // intentions), a step reported FAILED (at most `max_failure_replans` times per
 // goal), a robot lost (liveliness or available=false) while it has unfinished
-// steps, and that robot back while goals are FAILED. Irrelevant events change
-// nothing and the chat says so.
+// steps, and that robot back while goals are FAILED, were replanned infeasible
+// while it was away, or wait for it (found infeasible while robots were away,
+// also new commands). Irrelevant events change nothing and the chat says so.
 #pragma once
 
 #include <chrono>
