@@ -690,6 +690,13 @@ std::string Brain::render(const std::vector<std::string>& step_ids, const Propos
   for (const std::string& id : plan.cancel_goals) text += "Cancelled goal " + id + ".\n";
   for (const ProposedGoal& proposed : plan.goals) {
     if (proposed.classification == "infeasible") text += "Infeasible: " + proposed.text + " (" + proposed.reason + ")\n";
+    // An existing goal the plan found done already (its robot did it while the task manager
+    // could not see it): the builtin planner's message says only "no change needed".
+    const Goal* existing = mission_.goal(proposed.id);
+    if (existing != nullptr && existing->holds && mission_.goal_state(existing->id) == TASK_COMPLETED) {
+      text += "Done already: " + existing->id + " " + existing->text +
+              (proposed.reason.empty() ? std::string() : " (" + proposed.reason + ")") + "\n";
+    }
   }
   std::set<std::string> classes;
   for (const ProposedGoal& proposed : plan.goals) classes.insert(proposed.classification);

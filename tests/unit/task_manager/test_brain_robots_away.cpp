@@ -84,6 +84,7 @@ TEST_F(Fixture, AGoalThatAReplanFindsAlreadyDoneIsCompleted) {
   report_robot_states();
   ASSERT_EQ(ports.requests.size(), 3u) << ports.chat_dump();
   EXPECT_EQ(brain->mission().goal_state("g1"), TASK_COMPLETED) << ports.chat_dump();
+  EXPECT_TRUE(ports.said("Done already: g1 the goal (already satisfied)")) << ports.chat_dump();
   ASSERT_FALSE(ports.plans.empty());
   EXPECT_EQ(ports.plans.back().goals().at(0).state(), TASK_COMPLETED);
 }
