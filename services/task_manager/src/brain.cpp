@@ -207,12 +207,18 @@ void Brain::apply(const journal::Record& r) {
     case journal::Record::BODY_NOT_SET:
       break;
   }
-  if (r.has_status() || r.has_plan() || r.has_human_done()) retire_finished_goals();
+  if (r.has_status() || r.has_plan() || r.has_human_done()) retire_finished_goals(r.has_plan() ? r.plan().origin() : "");
 }
 
-void Brain::retire_finished_goals() {
+void Brain::retire_finished_goals(const std::string& planned_by) {
   // Part of applying a record, so that recovery from the journal ends with the same live mission.
-  const Mission::Retired retired = mission_.retire_finished(options_.live_finished_goals);
+  std::set<std::string> kept;  // replanned when their robot is back: not finished
+  for (const auto& entry : waiting_for_robots_) kept.insert(entry.first);
+  for (const Goal& goal : mission_.goals()) {
+    // Goals of the plan being applied: Brain::plan has yet to see them (infeasible ones may wait for a robot).
+    if (!planned_by.empty() && goal.origin == planned_by) kept.insert(goal.id);
+  }
+  const Mission::Retired retired = mission_.retire_finished(options_.live_finished_goals, kept);
   for (const std::string& goal : retired.goals) failure_replans_.erase(goal);
   for (const std::string& step : retired.steps) {
     const std::string prefix = step + "/";
@@ -527,24 +533,32 @@ void Brain::on_robot_state(const RobotState& state) {
   handle_pending_inputs();
   if (!state.available()) {
     robot_lost(state.robot(), "reports it is not available (mode " + state.mode() + ")");
-  } else if (lost_.erase(state.robot()) > 0) {
+  } else if (lost_.erase(state.robot()) > 0 || waited_for(state.robot())) {
     robot_back(state.robot());
   }
 }
 
+bool Brain::waited_for(const std::string& robot) const {
+  return std::any_of(waiting_for_robots_.begin(), waiting_for_robots_.end(),
+                     [&](const auto& goal) { return goal.second.count(robot) > 0; });
+}
+
 void Brain::robot_back(const std::string& robot) {
   // The replan while it was gone may have failed goals only it can do: look at them again. Also
-  // those it found infeasible then (an existing goal replanned as "infeasible" keeps no steps and
-  // stays PENDING, so it is not FAILED; found by `comuros soak`). Goals infeasible from the start
-  // (`infeasible`) are not: nothing changed for them.
+  // those it found infeasible then (an existing goal replanned as "infeasible" gets no steps and
+  // is PENDING whatever its earlier steps did, so it is not FAILED; found by `comuros soak`).
+  // Goals infeasible from the start (`infeasible`) only if they were found so while robots were
+  // away (waiting_for_robots_: a command given while its robot was lost); for the others nothing
+  // changed.
   std::vector<std::string> failed;
   for (const Goal& goal : mission_.goals()) {
-    if (goal.infeasible) continue;
     const TaskState state = mission_.goal_state(goal.id);
-    const bool left_infeasible = state == TASK_PENDING && goal.classification == "infeasible" &&
-                                 mission_.steps_of(goal.id).empty();
+    const bool waited = waiting_for_robots_.count(goal.id) > 0;
+    if (goal.infeasible && !waited) continue;
+    const bool left_infeasible = state == TASK_PENDING && goal.classification == "infeasible";
     if (state == TASK_FAILED || left_infeasible) failed.push_back(goal.id);
   }
+  for (const std::string& id : failed) waiting_for_robots_.erase(id);  // the replan notes them again if need be
   if (failed.empty()) return;
   journal::Record trigger;
   trigger.mutable_trigger()->set_id(unique_id("back"));
@@ -565,9 +579,12 @@ void Brain::on_robot_gone(const std::string& robot) {
 void Brain::robot_lost(const std::string& robot, const std::string& why) {
   stale_states_.erase(robot);  // nothing more will come from it
   if (lost_.count(robot) > 0) return;
-  const auto unfinished = mission_.unfinished_steps_of(robot);
-  if (unfinished.empty()) return;  // nothing depends on it
+  // Lost even with nothing to do: its step may have failed just before (the failure's
+  // replan, while it is away, then finds its goal infeasible), and that goal must be
+  // replanned when it is back (found by `comuros soak`).
   lost_.insert(robot);
+  const auto unfinished = mission_.unfinished_steps_of(robot);
+  if (unfinished.empty()) return;  // nothing depends on it now
   for (const std::string& id : unfinished) {
     const Step* step = mission_.step(id);
     if (step->dispatched && mission_.accepts_status(id, robot, TASK_FAILED)) {
@@ -611,17 +628,51 @@ bool Brain::plan(const std::string& command, const json& events, const std::stri
   if (!round.model_trouble.empty()) {
     say("The planner model had trouble before this plan: " + text::join(round.model_trouble, "; ") + ".", trigger);
   }
-  const size_t before = mission_.steps().size();
+  // By id, not position: applying the plan may retire finished goals (Mission::retire_finished).
+  std::set<std::string> steps_before;
+  for (const Step& step : mission_.steps()) steps_before.insert(step.id);
+  std::set<std::string> goals_before;
+  for (const Goal& goal : mission_.goals()) goals_before.insert(goal.id);
   if (!record(plan_record(round.plan, trigger, replanning))) return false;
   std::vector<std::string> added;
-  for (size_t i = before; i < mission_.steps().size(); ++i) added.push_back(mission_.steps()[i].id);
+  for (const Step& step : mission_.steps()) {
+    if (steps_before.count(step.id) == 0) added.push_back(step.id);
+  }
   // The robots first: the chat and the plan sample are for watchers and can wait a moment.
   std::vector<std::string> human_calls;
   dispatch_ready(human_calls);
   say(render(added, round.plan, round.warnings), trigger);
   call_humans(human_calls);
+  note_goals_waiting_for_robots(round.plan, goals_before, trigger);
   publish_plan(round.plan.message);
   return true;
+}
+
+void Brain::note_goals_waiting_for_robots(const ProposedPlan& plan, const std::set<std::string>& goals_before,
+                                          const std::string& trigger) {
+  std::set<std::string> away;
+  for (const scenario::RobotSpec& robot : scenario_.robots) {
+    if (!belief_.available(robot.name)) away.insert(robot.name);
+  }
+  if (away.empty()) return;
+  std::vector<std::string> waiting;
+  auto note = [&](const Goal& goal) {
+    const TaskState state = mission_.goal_state(goal.id);
+    if (goal.classification != "infeasible" || (state != TASK_PENDING && state != TASK_FAILED)) return;
+    waiting_for_robots_[goal.id] = away;
+    waiting.push_back(goal.id);
+  };
+  for (const ProposedGoal& proposed : plan.goals) {
+    if (const Goal* existing = mission_.goal(proposed.id)) note(*existing);  // new goals: below
+  }
+  for (const Goal& goal : mission_.goals()) {
+    if (goals_before.count(goal.id) == 0) note(goal);
+  }
+  if (waiting.empty()) return;
+  const std::vector<std::string> robots(away.begin(), away.end());
+  say("Goal(s) " + text::join(waiting, ", ") + " wait for " + text::join(robots, ", ") +
+          " to be available again; I replan them then. Tell me if you want something else instead.",
+      trigger);
 }
 
 bool Brain::dispatch_ready(std::vector<std::string>& human_calls) {
@@ -718,6 +769,13 @@ std::string Brain::render(const std::vector<std::string>& step_ids, const Propos
   for (const std::string& id : plan.cancel_goals) text += "Cancelled goal " + id + ".\n";
   for (const ProposedGoal& proposed : plan.goals) {
     if (proposed.classification == "infeasible") text += "Infeasible: " + proposed.text + " (" + proposed.reason + ")\n";
+    // An existing goal the plan found done already (its robot did it while the task manager
+    // could not see it): the builtin planner's message says only "no change needed".
+    const Goal* existing = mission_.goal(proposed.id);
+    if (existing != nullptr && existing->holds && mission_.goal_state(existing->id) == TASK_COMPLETED) {
+      text += "Done already: " + existing->id + " " + existing->text +
+              (proposed.reason.empty() ? std::string() : " (" + proposed.reason + ")") + "\n";
+    }
   }
   std::set<std::string> classes;
   for (const ProposedGoal& proposed : plan.goals) classes.insert(proposed.classification);

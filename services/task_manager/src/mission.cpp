@@ -48,6 +48,8 @@ std::vector<std::string> Mission::apply(const ProposedPlan& plan, const std::str
       }
       goal_ids[proposed.id] = proposed.id;  // an existing goal, replanned: its class may change
       if (!proposed.classification.empty()) existing->classification = proposed.classification;
+      // Infeasible when asked (its robot was away), feasible now: its new steps decide its state.
+      existing->infeasible = existing->infeasible && existing->classification == "infeasible";
       existing->reason = proposed.reason;
       continue;
     }
@@ -84,6 +86,13 @@ std::vector<std::string> Mission::apply(const ProposedPlan& plan, const std::str
     for (const std::string& member : step.assignees) step.member_states[member] = TASK_PENDING;
     added_ids.push_back(step.id);
     steps_.push_back(std::move(step));
+  }
+  for (const ProposedGoal& proposed : plan.goals) {
+    Goal* named = find_goal(goal_ids[proposed.id]);
+    const bool given_steps = std::any_of(plan.steps.begin(), plan.steps.end(), [&](const ProposedStep& s) {
+      return s.goal == proposed.id || s.resumes == proposed.id;
+    });
+    if (named != nullptr) named->holds = !given_steps && named->classification != "infeasible";
   }
   for (Goal& g : goals_) {
     std::set<std::string> assignees(g.assignees.begin(), g.assignees.end());
@@ -207,10 +216,10 @@ TaskState Mission::goal_state(const std::string& goal_id) const {
   if (g == nullptr || g->cancelled) return TASK_CANCELLED;
   if (g->infeasible) return TASK_FAILED;
   const auto steps = steps_of(goal_id);
-  if (steps.empty()) return TASK_PENDING;
   bool all_completed = true;
   bool any_running = false;
   bool any_interrupted = false;
+  bool any_live = false;
   for (const Step* step : steps) {
     if (step->state == TASK_FAILED) return TASK_FAILED;
     all_completed = all_completed && step->state == TASK_COMPLETED;
@@ -218,7 +227,12 @@ TaskState Mission::goal_state(const std::string& goal_id) const {
     any_running = any_running || (step->kind != STEP_STOP && (step->state == TASK_IN_PROGRESS ||
                                                               (step->dispatched && step->state == TASK_PENDING)));
     any_interrupted = any_interrupted || step->state == TASK_INTERRUPTED;
+    any_live = any_live || !is_terminal(step->state);
   }
+  // Replanned as infeasible (its robot away): the steps it finished before do not finish it.
+  if (!any_live && g->classification == "infeasible") return TASK_PENDING;
+  if (!any_live && g->holds) return TASK_COMPLETED;
+  if (steps.empty()) return TASK_PENDING;
   if (all_completed) return TASK_COMPLETED;
   if (any_running) return TASK_IN_PROGRESS;
   if (any_interrupted) return TASK_INTERRUPTED;
@@ -266,12 +280,12 @@ bool Mission::retirable(const Goal& goal) const {
   });
 }
 
-Mission::Retired Mission::retire_finished(std::size_t keep) {
+Mission::Retired Mission::retire_finished(std::size_t keep, const std::set<std::string>& kept) {
   Retired retired;
   std::set<std::string> leaving;
   std::size_t finished = 0;
   for (auto goal = goals_.rbegin(); goal != goals_.rend(); ++goal) {  // the newest `keep` stay
-    if (retirable(*goal) && ++finished > keep) leaving.insert(goal->id);
+    if (kept.count(goal->id) == 0 && retirable(*goal) && ++finished > keep) leaving.insert(goal->id);
   }
   if (leaving.empty()) return retired;
   // A live step that waits on a leaving step or resumes a leaving goal keeps it.

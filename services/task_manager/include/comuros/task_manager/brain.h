@@ -13,8 +13,9 @@
 // Replanning triggers: relevant events, user commands (interrupts, changed
 // intentions), a step reported FAILED (at most `max_failure_replans` times per
 // goal), a robot lost (liveliness or available=false) while it has unfinished
-// steps, and that robot back while goals are FAILED. Irrelevant events change
-// nothing and the chat says so.
+// steps, and that robot back while goals are FAILED, were replanned infeasible
+// while it was away, or wait for it (found infeasible while robots were away,
+// also new commands). Irrelevant events change nothing and the chat says so.
 #pragma once
 
 #include <chrono>
@@ -166,7 +167,7 @@ class Brain {
   // Appends then applies; false (and a chat message) if the journal refused it.
   bool record(journal::Record record);
   void apply(const journal::Record& record);
-  void retire_finished_goals();
+  void retire_finished_goals(const std::string& planned_by);  // keeps the goals that input just set
   void handle_pending(const journal::Record& record);
   void handle_pending_inputs();
   bool hold(const journal::Record& accepted);  // true: queued until the robots have reported
@@ -192,6 +193,11 @@ class Brain {
   void send(const Step& step, const std::string& robot);
   void robot_lost(const std::string& robot, const std::string& why);
   void robot_back(const std::string& robot);  // a lost robot reports again: replan failed goals
+  bool waited_for(const std::string& robot) const;  // a goal waits for this robot (waiting_for_robots_)
+  // After a plan: its infeasible goals without steps, found while robots were away,
+  // wait for them (replanned by robot_back); the chat says so.
+  void note_goals_waiting_for_robots(const ProposedPlan& plan, const std::set<std::string>& goals_before,
+                                     const std::string& trigger);
   void finish(const std::string& input_id);
 
   void publish_plan(const std::string& message);
@@ -216,7 +222,8 @@ class Brain {
   std::set<std::string> seen_inputs_;   // command, event and trigger ids
   std::set<std::string> handled_;       // inputs fully handled
   std::map<std::string, int> failure_replans_;  // goal -> automatic replans after failures
-  std::set<std::string> lost_;          // robots currently lost
+  std::set<std::string> lost_;          // robots currently lost (also those that had nothing to do)
+  std::map<std::string, std::set<std::string>> waiting_for_robots_;  // goal -> robots away when it was found infeasible
   std::vector<journal::Record> pending_;  // accepted inputs held until the robots have reported
   std::chrono::steady_clock::time_point discovery_deadline_;
   bool told_waiting_ = false;
