@@ -342,15 +342,20 @@ TEST_F(Fixture, AnUnacknowledgedAssignmentIsSentAgainUntilTheRobotReports) {
   EXPECT_EQ(ports.assignments.size(), sent);  // acknowledged: not sent again
 }
 
+// Waffle's n-th progress line in the chat, id "robot-n".
+ChatMessage robot_progress(int n) {
+  ChatMessage m;
+  m.id("robot-" + std::to_string(n));
+  m.role(CHAT_ROBOT);
+  m.source("waffle");
+  m.text("progress " + std::to_string(n));
+  return m;
+}
+
 TEST_F(Fixture, TheChatIsJournaledAndServedInOrderAfterARestart) {
   for (int n = 1; n <= 5; ++n) {
-    ChatMessage m;
-    m.id("robot-" + std::to_string(n));
-    m.role(CHAT_ROBOT);
-    m.source("waffle");
-    m.text("progress " + std::to_string(n));
-    brain->on_chat(m);
-    brain->on_chat(m);  // the same message again (DDS history on reconnect): logged once
+    brain->on_chat(robot_progress(n));
+    brain->on_chat(robot_progress(n));  // the same message again (DDS history on reconnect): logged once
   }
   ASSERT_EQ(brain->chat_page(0, 100).messages.size(), 5u);
   start();  // restart on the same journal
@@ -373,14 +378,7 @@ TEST_F(Fixture, TheChatKeptInMemoryIsBoundedAlsoAfterARestart) {
   BrainOptions options;
   options.chat_kept = 3;
   start(options);
-  for (int n = 1; n <= 7; ++n) {
-    ChatMessage m;
-    m.id("robot-" + std::to_string(n));
-    m.role(CHAT_ROBOT);
-    m.source("waffle");
-    m.text("progress " + std::to_string(n));
-    brain->on_chat(m);
-  }
+  for (int n = 1; n <= 7; ++n) brain->on_chat(robot_progress(n));
   for (int restart = 0; restart < 2; ++restart) {
     const ChatPage page = brain->chat_page(0, 100);
     ASSERT_EQ(page.messages.size(), 3u);
