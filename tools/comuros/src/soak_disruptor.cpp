@@ -169,6 +169,8 @@ void SoakDisruptor::kill_and_restart(const std::string& name, const SoakFault& f
   }
   if (!sleep_s(restart_after_s)) {
     record.detail += "the run ended before the restart";
+    record.recovered = false;
+    record.cut_off = true;
     note(record);
     return;
   }
@@ -209,6 +211,7 @@ bool SoakDisruptor::restart(const std::string& name, DisruptionRecord& record, d
     }
     if (stopping_) {
       record.detail += "the run ended before it was ready";
+      record.cut_off = true;
       return false;
     }
     std::this_thread::sleep_for(20ms);

@@ -36,6 +36,7 @@ struct DisruptionRecord {
   bool recovered = true;    // kill/exited: ready again; freeze: false (never resumed); event: written
   double ready_after_s = 0.0;  // from the fault until the new incarnation said ready
   std::string detail;
+  bool cut_off = false;  // the run ended before the restart or before it was ready: not judged
 };
 
 class SoakDisruptor {

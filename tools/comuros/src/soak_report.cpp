@@ -66,7 +66,8 @@ void print_summary(std::FILE* out, const SoakConfig& config, const SoakResult& r
   std::fprintf(out, "Faults: %zu\n", result.disruptions.size());
   for (const DisruptionRecord& d : result.disruptions) {
     std::fprintf(out, "  %7.1f s  round %-3d %-7s %-24s %s%s\n", d.t_s, d.round, d.kind.c_str(), d.process.c_str(),
-                 d.detail.c_str(), d.recovered || d.kind == "freeze" ? "" : " (NOT recovered)");
+                 d.detail.c_str(),
+                 d.recovered || d.kind == "freeze" ? "" : d.cut_off ? " (cut off by the end of the run)" : " (NOT recovered)");
   }
   std::fprintf(out, "RSS after a warm-up of %.0f s per incarnation (#0 = started with the system, #N = N-th restart):\n",
                config.warmup_s);
@@ -106,7 +107,8 @@ void judge(const SoakConfig& config, SoakResult& result) {
                                   : "round " + std::to_string(s.round) + " did not finish within its timeout: " + s.task);
   }
   for (const DisruptionRecord& d : result.disruptions) {
-    if (!d.recovered && (d.kind == "kill" || d.kind == "exited")) {
+    // A fault the run's end cut short proves nothing either way.
+    if (!d.recovered && !d.cut_off && (d.kind == "kill" || d.kind == "exited")) {
       result.failures.push_back(d.process + " was not ready again after its restart: " + d.detail);
     }
     if (d.kind == "exited") result.failures.push_back(d.process + " exited on its own: " + d.detail);
@@ -148,7 +150,8 @@ json to_json(const SoakConfig& config, const SoakResult& result, const ProcessIn
   for (const DisruptionRecord& d : result.disruptions) {
     out["disruptions"].push_back({{"t_s", d.t_s}, {"round", d.round}, {"kind", d.kind}, {"process", d.process},
                                   {"pid", d.pid}, {"new_pid", d.new_pid}, {"restart_after_s", d.restart_after_s},
-                                  {"recovered", d.recovered}, {"ready_after_s", d.ready_after_s}, {"detail", d.detail}});
+                                  {"recovered", d.recovered}, {"cut_off", d.cut_off}, {"ready_after_s", d.ready_after_s},
+                                  {"detail", d.detail}});
   }
   // Per incarnation the figures and the whole curve ([t_s, kB] pairs).
   out["processes"] = json::array();
