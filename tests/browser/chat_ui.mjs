@@ -68,6 +68,25 @@ function waitForStep(page, predicate, what, timeout = 2 * MINUTE) {
   return page.waitForFunction(predicate, null, {timeout, polling: 200});
 }
 
+// Every (assignees, state) the task board has shown since this was called: a
+// short step (waffle's move takes about a second) can be over before a poll of
+// a loaded browser looks, but each plan update renders in its own task, which
+// the observer sees.
+async function recordBoard(page) {
+  await page.evaluate(() => {
+    window.boardSeen = [];
+    const note = () => document.querySelectorAll('[data-step-id]').forEach((s) =>
+      window.boardSeen.push({assignees: s.querySelector('.assignees').textContent, state: s.dataset.state}));
+    new MutationObserver(note).observe(document.body, {subtree: true, childList: true, attributes: true});
+  });
+}
+
+function waitForBoardToHaveShown(page, assignee, state, timeout = 2 * MINUTE) {
+  log('waiting for', assignee, state, '(on the board at any moment)');
+  return page.waitForFunction(([who, what]) => window.boardSeen.some((s) => s.assignees.includes(who) && s.state === what),
+    [assignee, state], {timeout, polling: 200});
+}
+
 async function chatIds(page) {
   return page.$$eval('#chat .msg', (nodes) => nodes.map((node) => node.dataset.id));
 }
@@ -76,14 +95,14 @@ async function demo(page) {
   await screenshot(page, '01-loaded');
   assert.equal(await page.$$eval('[data-robot]', (nodes) => nodes.length), 3, 'the map shows the three robots');
 
+  await recordBoard(page);
   await send(page, 'waffle go to the bottle');
   // The task manager echoes the command (blue) and answers with the plan (orange), same ref.
   await page.waitForFunction(() => {
     const user = [...document.querySelectorAll('.msg-user')].find((m) => m.textContent.includes('waffle go to the bottle'));
     return user && document.querySelector(`.msg-task_manager[data-ref="${user.dataset.ref}"]`);
   }, null, {timeout: MINUTE});
-  await waitForStep(page, () => [...document.querySelectorAll('[data-step-id]')].some((s) =>
-    s.querySelector('.assignees').textContent.includes('waffle') && s.dataset.state === 'IN_PROGRESS'), 'waffle IN_PROGRESS');
+  await waitForBoardToHaveShown(page, 'waffle', 'IN_PROGRESS');
   await screenshot(page, '02-first-plan');
 
   await send(page, 'robot_dog carry the green object on your back to (4, 0)');

@@ -13,6 +13,10 @@ using namespace std::chrono_literals;
 
 // Humans and the task manager.
 inline const TopicDef<ChatMessage> kChat{"comuros/chat", QosOptions::history(2000)};
+// The same topic, as a robot agent writes it: a late joiner gets its last 100
+// lines (the task manager serves the whole recent chat on request). Each kept
+// line is memory in the agent: 2000 lines of 40 characters were +0.85 MB.
+inline const TopicDef<ChatMessage> kRobotChat{"comuros/chat", QosOptions::history(100)};
 inline const TopicDef<ChatHistoryRequest> kChatHistoryRequest{"comuros/chat/history/request", QosOptions::command(64)};
 inline const TopicDef<ChatHistoryReply> kChatHistoryReply{"comuros/chat/history/reply", QosOptions::command(64)};
 inline const TopicDef<UserCommand> kUserCommand{"comuros/user_command", QosOptions::command(256)};
