@@ -211,7 +211,7 @@ void DdsDriverPort::cancel(const std::string& goal_id, const std::string& reason
 
 DdsOutputs::DdsOutputs(dds::Participant& participant)
     : status_writer_(participant, topics::kTaskStatus),
-      chat_writer_(participant, topics::kRobotChat),
+      chat_writer_(participant, topics::kChatWriter),
       state_writer_(participant, topics::kRobotState) {}
 
 void DdsOutputs::task_status(const TaskStatus& status) {

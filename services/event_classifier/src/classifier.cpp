@@ -66,7 +66,7 @@ EventClassifier::EventClassifier(dds::Participant& participant, const scenario::
       filter_(filter_options),
       plan_wait_until_(std::chrono::steady_clock::now() + plan_wait),
       classified_writer_(participant, topics::kClassifiedEvent),
-      chat_writer_(participant, topics::kChat),
+      chat_writer_(participant, topics::kChatWriter),
       llm_(participant, topics::kLlmRequest, topics::kLlmReply, "event-classifier"),
       plan_reader_(participant, topics::kPlan,
                    [this](const Plan& plan) {

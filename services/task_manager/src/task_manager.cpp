@@ -12,7 +12,7 @@ TaskManager::TaskManager(dds::Participant& participant, const scenario::Scenario
     : scenario_(scenario),
       options_(options),
       journal_(journal),
-      chat_writer_(participant, topics::kChat),
+      chat_writer_(participant, topics::kChatWriter),
       plan_writer_(participant, topics::kPlan),
       assignment_writer_(participant, topics::kTaskAssignment),
       llm_(participant, topics::kLlmRequest, topics::kLlmReply, "task-manager"),

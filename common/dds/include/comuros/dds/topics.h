@@ -13,10 +13,11 @@ using namespace std::chrono_literals;
 
 // Humans and the task manager.
 inline const TopicDef<ChatMessage> kChat{"comuros/chat", QosOptions::history(2000)};
-// The same topic, as a robot agent writes it: a late joiner gets its last 100
-// lines (the task manager serves the whole recent chat on request). Each kept
-// line is memory in the agent: 2000 lines of 40 characters were +0.85 MB.
-inline const TopicDef<ChatMessage> kRobotChat{"comuros/chat", QosOptions::history(100)};
+// The same topic as every writer writes it: a late joiner gets each writer's
+// last 100 lines (the task manager serves the whole recent chat on request),
+// while readers keep 2000 (all writers' histories arrive at once). Each line a
+// writer keeps is its memory: 2000 lines of 40 characters were +0.85 MB.
+inline const TopicDef<ChatMessage> kChatWriter{"comuros/chat", QosOptions::history(100)};
 inline const TopicDef<ChatHistoryRequest> kChatHistoryRequest{"comuros/chat/history/request", QosOptions::command(64)};
 inline const TopicDef<ChatHistoryReply> kChatHistoryReply{"comuros/chat/history/reply", QosOptions::command(64)};
 inline const TopicDef<UserCommand> kUserCommand{"comuros/user_command", QosOptions::command(256)};
