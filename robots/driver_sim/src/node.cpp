@@ -163,12 +163,7 @@ struct DriverNode::Impl {
                                                    // result, not up to 100 ms later: the agent reports the
                                                    // step finished with the state that shows it.
                                                    driver->submit(goal, [this, reply = std::move(reply)](DriverResult result) {
-                                                     double level = 0.0;
-                                                     {
-                                                       std::lock_guard<std::mutex> lock(mutex);
-                                                       level = battery_level;
-                                                     }
-                                                     write_state_if_changed(level);
+                                                     write_state_if_changed();
                                                      reply(std::move(result));
                                                    });
                                                  });
@@ -221,9 +216,8 @@ struct DriverNode::Impl {
   void publish_states() {
     std::unique_lock<std::mutex> lock(mutex);
     while (!stopping) {
-      const double level = battery_level;
       lock.unlock();
-      write_state_if_changed(level);
+      write_state_if_changed();
       check_agent();
       lock.lock();
       stop_signal.wait_for(lock, 100ms, [&] { return stopping; });
@@ -231,7 +225,12 @@ struct DriverNode::Impl {
   }
 
   // Writes the state the world shows now if it changed (or 1 s after the last write).
-  void write_state_if_changed(double level) {
+  void write_state_if_changed() {
+    double level = 0.0;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      level = battery_level;
+    }
     const auto world = port.latest();
     if (!world) return;
     const auto& caps = driver->capabilities();
