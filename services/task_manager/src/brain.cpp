@@ -178,8 +178,17 @@ void Brain::apply(const journal::Record& r) {
       seen_inputs_.insert(r.trigger().id());
       const Step* step = mission_.step(r.trigger().step());
       if (step != nullptr && r.trigger().kind() == "failed") ++failure_replans_[step->goal];
+      // The replan it triggers notes them again if need be (GoalsWaiting).
+      if (r.trigger().kind() == "robot_back") {
+        for (const std::string& id : goals_to_replan_when_back()) waiting_for_robots_.erase(id);
+      }
       break;
     }
+    case journal::Record::kWaiting:
+      for (const std::string& goal : r.waiting().goals()) {
+        waiting_for_robots_[goal] = std::set<std::string>(r.waiting().robots().begin(), r.waiting().robots().end());
+      }
+      break;
     case journal::Record::kPlan:
       last_trigger_ = r.plan().origin();
       handled_.insert(r.plan().origin());
@@ -213,7 +222,16 @@ void Brain::apply(const journal::Record& r) {
 void Brain::retire_finished_goals(const std::string& planned_by) {
   // Part of applying a record, so that recovery from the journal ends with the same live mission.
   std::set<std::string> kept;  // replanned when their robot is back: not finished
-  for (const auto& entry : waiting_for_robots_) kept.insert(entry.first);
+  for (auto entry = waiting_for_robots_.begin(); entry != waiting_for_robots_.end();) {
+    // A waiting goal the user withdrew, or a later plan finished, waits no more.
+    const TaskState state = mission_.goal(entry->first) ? mission_.goal_state(entry->first) : TASK_CANCELLED;
+    if (state == TASK_COMPLETED || state == TASK_CANCELLED) {
+      entry = waiting_for_robots_.erase(entry);
+      continue;
+    }
+    kept.insert(entry->first);
+    ++entry;
+  }
   for (const Goal& goal : mission_.goals()) {
     // Goals of the plan being applied: Brain::plan has yet to see them (infeasible ones may wait for a robot).
     if (!planned_by.empty() && goal.origin == planned_by) kept.insert(goal.id);
@@ -543,7 +561,7 @@ bool Brain::waited_for(const std::string& robot) const {
                      [&](const auto& goal) { return goal.second.count(robot) > 0; });
 }
 
-void Brain::robot_back(const std::string& robot) {
+std::vector<std::string> Brain::goals_to_replan_when_back() const {
   // The replan while it was gone may have failed goals only it can do: look at them again. Also
   // those it found infeasible then (an existing goal replanned as "infeasible" gets no steps and
   // is PENDING whatever its earlier steps did, so it is not FAILED; found by `comuros soak`).
@@ -558,7 +576,11 @@ void Brain::robot_back(const std::string& robot) {
     const bool left_infeasible = state == TASK_PENDING && goal.classification == "infeasible";
     if (state == TASK_FAILED || left_infeasible) failed.push_back(goal.id);
   }
-  for (const std::string& id : failed) waiting_for_robots_.erase(id);  // the replan notes them again if need be
+  return failed;
+}
+
+void Brain::robot_back(const std::string& robot) {
+  const std::vector<std::string> failed = goals_to_replan_when_back();
   if (failed.empty()) return;
   journal::Record trigger;
   trigger.mutable_trigger()->set_id(unique_id("back"));
@@ -659,7 +681,6 @@ void Brain::note_goals_waiting_for_robots(const ProposedPlan& plan, const std::s
   auto note = [&](const Goal& goal) {
     const TaskState state = mission_.goal_state(goal.id);
     if (goal.classification != "infeasible" || (state != TASK_PENDING && state != TASK_FAILED)) return;
-    waiting_for_robots_[goal.id] = away;
     waiting.push_back(goal.id);
   };
   for (const ProposedGoal& proposed : plan.goals) {
@@ -670,6 +691,10 @@ void Brain::note_goals_waiting_for_robots(const ProposedPlan& plan, const std::s
   }
   if (waiting.empty()) return;
   const std::vector<std::string> robots(away.begin(), away.end());
+  journal::Record noted;
+  for (const std::string& goal : waiting) noted.mutable_waiting()->add_goals(goal);
+  for (const std::string& robot : robots) noted.mutable_waiting()->add_robots(robot);
+  if (!record(noted)) return;
   say("Goal(s) " + text::join(waiting, ", ") + " wait for " + text::join(robots, ", ") +
           " to be available again; I replan them then. Tell me if you want something else instead.",
       trigger);

@@ -66,6 +66,38 @@ TEST_F(Fixture, AGoalWaitingForItsRobotStaysInTheLiveMissionWhileOthersFinish) {
   EXPECT_EQ(ports.assigned("robot_dog"), std::vector<std::string>{"t2:carry green_object to (4,0)"}) << ports.chat_dump();
 }
 
+// The goals waiting for a robot are journaled: a task manager restarted while robot_dog
+// was away still keeps g1 in its live mission and replans it when robot_dog reports
+// (before, the restarted task manager left g1 FAILED for ever).
+TEST_F(Fixture, AGoalWaitingForItsRobotIsReplannedWhenTheRobotIsBackAfterARestart) {
+  BrainOptions options;
+  options.live_finished_goals = 0;
+  start(options);
+  brain->on_robot_gone("robot_dog");
+  ports.replies.push_back(plan_json("new1", "infeasible", {}, "robot_dog is not available",
+                                    "robot_dog carry the green object to (4, 0)"));
+  say("c1", "robot_dog carry the green object to (4, 0)");
+  ASSERT_TRUE(ports.said("Goal(s) g1 wait for robot_dog")) << ports.chat_dump();
+  ports.replies.push_back(plan_json("g1", "independent",
+                                    {step_json("s1", "task", {"robot_dog"}, "carry green_object to (4,0)", {}, "g1")}));
+  start(options);  // restarted on the same journal; robot_dog's agent reports again
+  EXPECT_TRUE(ports.said("Robot robot_dog is back; replanning the failed goal(s) g1")) << ports.chat_dump();
+  ASSERT_EQ(ports.requests.size(), 2u) << ports.chat_dump();
+  EXPECT_EQ(ports.assigned("robot_dog"), std::vector<std::string>{"t1:carry green_object to (4,0)"});
+  // It waits no more: a finished step of another goal retires nothing of g1, and a
+  // further state of robot_dog plans nothing.
+  ports.replies.push_back(plan_json("new1", "independent", {step_json("s1", "task", {"waffle"}, "go to bottle", {}, "new1")}));
+  say("c2", "waffle go to the bottle");
+  status("t2", "waffle", TASK_COMPLETED);
+  EXPECT_EQ(brain->mission().goal_state("g1"), TASK_IN_PROGRESS) << ports.chat_dump();
+  report_robot_states();
+  EXPECT_EQ(ports.requests.size(), 3u) << ports.chat_dump();
+  // And a second restart replays the same: nothing waits, g1 is dispatched, not replanned.
+  start(options);
+  EXPECT_EQ(ports.requests.size(), 3u) << ports.chat_dump();
+  EXPECT_EQ(brain->mission().goal_state("g1"), TASK_IN_PROGRESS);
+}
+
 // A driver killed mid-step: the agent reports the step FAILED, then goes quiet. The
 // failure's replan (after its settle time) finds the goal infeasible with the robot away;
 // the robot had no unfinished step when it was lost, so it was never "back" either.

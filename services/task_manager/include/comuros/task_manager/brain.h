@@ -194,6 +194,7 @@ class Brain {
   void robot_lost(const std::string& robot, const std::string& why);
   void robot_back(const std::string& robot);  // a lost robot reports again: replan failed goals
   bool waited_for(const std::string& robot) const;  // a goal waits for this robot (waiting_for_robots_)
+  std::vector<std::string> goals_to_replan_when_back() const;  // robot_back's goals, also on replay
   // After a plan: its infeasible goals without steps, found while robots were away,
   // wait for them (replanned by robot_back); the chat says so.
   void note_goals_waiting_for_robots(const ProposedPlan& plan, const std::set<std::string>& goals_before,
@@ -223,7 +224,9 @@ class Brain {
   std::set<std::string> handled_;       // inputs fully handled
   std::map<std::string, int> failure_replans_;  // goal -> automatic replans after failures
   std::set<std::string> lost_;          // robots currently lost (also those that had nothing to do)
-  std::map<std::string, std::set<std::string>> waiting_for_robots_;  // goal -> robots away when it was found infeasible
+  // goal -> robots away when it was found infeasible. Journaled (GoalsWaiting records, erased on
+  // replaying robot_back triggers) so that a restarted task manager still replans them.
+  std::map<std::string, std::set<std::string>> waiting_for_robots_;
   std::vector<journal::Record> pending_;  // accepted inputs held until the robots have reported
   std::chrono::steady_clock::time_point discovery_deadline_;
   bool told_waiting_ = false;
