@@ -42,7 +42,7 @@ Relevance classify_event(const EventInfo& event, const World& world) {
       }
   };
   for (const auto& g : world.goals)
-    if (is_active_status(g.status)) {
+    if (is_active_status(g.status) && !g.given_up) {
       note(g.text, g.assignees, g.id);
       active.push_back(g.id);
     }

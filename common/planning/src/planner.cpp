@@ -169,7 +169,7 @@ json plan_world(World world, PlanStats* stats) {
 
   if (reparse) {
     for (const auto& g : world.goals) {
-      if (!is_active_status(g.status)) continue;
+      if (!is_active_status(g.status) || g.given_up) continue;
       if (std::find(cancel_ids.begin(), cancel_ids.end(), g.id) != cancel_ids.end()) continue;
       GoalWork gw;
       gw.id = g.id;

@@ -241,6 +241,7 @@ Expected<World> load_world(const json& ctx, bool need_primitives) {
     if (auto e = detail::get_string(o, wh, "text", g.text, true)) return e;
     if (auto e = detail::get_string(o, wh, "status", g.status, false)) return e;
     if (auto e = detail::get_string_list(o, wh, "assignees", g.assignees, false)) return e;
+    if (auto e = detail::get_bool(o, wh, "given_up", g.given_up, false)) return e;
     w.goals.push_back(std::move(g));
     return std::nullopt;
   });

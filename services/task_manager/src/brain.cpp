@@ -459,6 +459,7 @@ void Brain::handle_event(const journal::Event& event) {
     json events = events_json(event);
     for (json& failure : take_failures_json(folded)) events.push_back(std::move(failure));
     plan("", events, event.id(), true);
+    replanned_goals_.clear();
     for (const std::string& id : folded) finish(id);
   }
   finish(event.id());
@@ -467,8 +468,26 @@ void Brain::handle_event(const journal::Event& event) {
 void Brain::handle_trigger(const journal::Trigger& trigger) {
   // Raised only while the robot had unfinished work, so there is always something to replan.
   json events = json::array({{{"id", trigger.id()}, {"source", trigger.robot()}, {"text", trigger.text()}}});
+  replanned_goals_ = std::set<std::string>(trigger.goals().begin(), trigger.goals().end());
   plan("", events, trigger.id(), true);
+  replanned_goals_.clear();
   finish(trigger.id());
+}
+
+std::set<std::string> Brain::given_up_goals() const {
+  std::set<std::string> given_up;
+  for (const Goal& goal : mission_.goals()) {
+    if (replanned_goals_.count(goal.id) > 0) continue;  // this round asks for it again (robot back)
+    const TaskState state = mission_.goal_state(goal.id);
+    if (state != TASK_FAILED && !(state == TASK_PENDING && goal.classification == "infeasible")) continue;
+    // Infeasible when commanded, with no robot to wait for: the user was told why.
+    const bool refused = goal.infeasible && waiting_for_robots_.count(goal.id) == 0;
+    // "I stop retrying it. Tell me how to proceed."
+    const auto failures = failure_replans_.find(goal.id);
+    const bool retried_enough = failures != failure_replans_.end() && failures->second >= options_.max_failure_replans;
+    if (refused || retried_enough) given_up.insert(goal.id);
+  }
+  return given_up;
 }
 
 json Brain::take_failures_json(std::vector<std::string>& ids) {
@@ -477,6 +496,7 @@ json Brain::take_failures_json(std::vector<std::string>& ids) {
     const journal::Trigger& t = failure.trigger;
     events.push_back({{"id", t.id()}, {"source", t.robot()}, {"text", t.text()}});
     ids.push_back(t.id());
+    replanned_goals_.insert(t.goals().begin(), t.goals().end());  // the caller clears them after its plan
   }
   settling_.clear();
   return events;
@@ -492,6 +512,7 @@ void Brain::handle_due_failures(bool all) {
   std::vector<std::string> ids;
   json events = take_failures_json(ids);
   plan("", events, ids.front(), true);
+  replanned_goals_.clear();
   for (const std::string& id : ids) finish(id);
 }
 
@@ -521,6 +542,7 @@ void Brain::on_status(const TaskStatus& status) {
       trigger.mutable_trigger()->set_robot(status.robot());
       trigger.mutable_trigger()->set_step(step->id);
       trigger.mutable_trigger()->set_text("robot " + status.robot() + " reports: " + what);
+      trigger.mutable_trigger()->add_goals(goal);
       if (record(trigger)) {
         if (options_.failure_settle.count() <= 0 || replaying_) handle_trigger(trigger.trigger());
         else settling_.push_back({trigger.trigger(), std::chrono::steady_clock::now() + options_.failure_settle});
@@ -587,6 +609,7 @@ void Brain::robot_back(const std::string& robot) {
   trigger.mutable_trigger()->set_kind("robot_back");
   trigger.mutable_trigger()->set_robot(robot);
   trigger.mutable_trigger()->set_text("robot " + robot + " is back and available again");
+  for (const std::string& goal : failed) trigger.mutable_trigger()->add_goals(goal);
   say("Robot " + robot + " is back; replanning the failed goal(s) " + text::join(failed, ", ") + ".", "");
   if (record(trigger)) handle_trigger(trigger.trigger());
   publish_plan("robot " + robot + " back");
@@ -625,7 +648,7 @@ void Brain::robot_lost(const std::string& robot, const std::string& why) {
 }
 
 bool Brain::plan(const std::string& command, const json& events, const std::string& trigger, bool replanning) {
-  const PlanningInput input = make_planning_input(scenario_, belief_, mission_, &history_, command, events);
+  const PlanningInput input = make_planning_input(scenario_, belief_, mission_, &history_, command, events, given_up_goals());
   const Planner::MissionView view = mission_view(mission_);
   PlanningRound round = planner_.run(input, view, [this](const LlmRequest& request) {
     make_durable();

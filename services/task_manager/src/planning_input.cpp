@@ -4,11 +4,12 @@ namespace comuros::task_manager {
 
 using nlohmann::json;
 
-json goals_json(const Mission& mission) {
+json goals_json(const Mission& mission, const std::set<std::string>& given_up) {
   json goals = json::array();
   for (const Goal& goal : mission.goals()) {
     goals.push_back({{"id", goal.id}, {"text", goal.text}, {"assignees", goal.assignees},
                      {"classification", goal.classification}, {"status", to_string(mission.goal_state(goal.id))}});
+    if (given_up.count(goal.id) > 0) goals.back()["given_up"] = true;
   }
   return goals;
 }
@@ -24,14 +25,15 @@ json steps_json(const Mission& mission) {
 }
 
 PlanningInput make_planning_input(const scenario::Scenario& scenario, const Belief& belief, const Mission& mission,
-                                  const ChatHistory* history, const std::string& command, const json& events) {
+                                  const ChatHistory* history, const std::string& command, const json& events,
+                                  const std::set<std::string>& given_up) {
   PlanningInput input;
   input.command = command;
   input.events = events;
   input.robots = belief.robots_json([&](const std::string& robot) { return mission.running_step(robot).value_or(""); });
   input.objects = belief.objects_json();
   input.places = scenario::places_json(scenario);
-  input.goals = goals_json(mission);
+  input.goals = goals_json(mission, given_up);
   input.steps = steps_json(mission);
   input.scenario_rules = scenario.task_specific_rules;
   input.scenario_rules.insert(input.scenario_rules.end(), scenario.task_replanning_rules.begin(),

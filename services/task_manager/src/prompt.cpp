@@ -27,6 +27,8 @@ Allocation policy:
 
 Replanning procedure (when events are given):
 - Only goals not COMPLETED are reconsidered; never redo completed work.
+- Goals with "given_up": true were reported to the user as not doable (or failed too often): leave them
+  unless the command asks for them again.
 - First stop every busy robot that the new plan needs (kind "stop"), then the recovery steps, then resume the interrupted work.
 - A step that finishes an interrupted goal carries "resumes": <goal id> and its task starts with "resume".
 - A busy robot whose current work is unaffected is left alone (no step).

@@ -182,6 +182,22 @@ TEST(BuiltinPlan, IrrelevantReplanKeepsRobotsGoing) {
   }
 }
 
+// A replan reconsiders the unfinished goals, but not those the task manager gave up
+// (the user was told they cannot be done): "waffle go to the bottle" failed too
+// often, so a later event does not bring it back; without the mark it would.
+TEST(BuiltinPlan, AReplanLeavesGoalsGivenUp) {
+  json ctx = fixture("hardware_experiment_context.json");
+  ctx["goals"] = json::array({{{"id", "g1"}, {"text", "waffle go to the bottle"}, {"assignees", {"waffle"}}, {"status", "FAILED"}}});
+  ctx["steps"] = json::array();
+  ctx["events"] = json::array({{{"id", "e2"}, {"source", "burger"}, {"text", "it stopped raining"}, {"observation", nullptr}}});
+  const json retried = plan_or_die(ctx);
+  ASSERT_FALSE(retried["steps"].empty()) << "a failed goal is retried: " << retried.dump(2);
+  ctx["goals"][0]["given_up"] = true;
+  const json left = plan_or_die(ctx);
+  EXPECT_TRUE(left["steps"].empty()) << left.dump(2);
+  for (const auto& g : left["goals"]) EXPECT_NE(g["id"], "g1") << left.dump(2);
+}
+
 TEST(BuiltinPlan, InfeasiblePickNamesTheArm) {
   json ctx = fixture("hardware_experiment_world.json");
   ctx["command"] = "burger pick the bottle";

@@ -60,6 +60,9 @@ struct PlaceInfo {
 struct GoalInfo {
   std::string id, text, status;
   std::vector<std::string> assignees;
+  // The user was told it cannot be done (or it failed too often): not planned again
+  // unless a command asks for it.
+  bool given_up = false;
 };
 
 struct StepInfo {

@@ -195,6 +195,10 @@ class Brain {
   void robot_back(const std::string& robot);  // a lost robot reports again: replan failed goals
   bool waited_for(const std::string& robot) const;  // a goal waits for this robot (waiting_for_robots_)
   std::vector<std::string> goals_to_replan_when_back() const;  // robot_back's goals, also on replay
+  // Unfinished goals a plan leaves (the planning context marks them "given_up"): infeasible when
+  // commanded and waiting for no robot, or failed max_failure_replans times; not those the
+  // trigger being handled replans (replanned_goals_).
+  std::set<std::string> given_up_goals() const;
   // After a plan: its infeasible goals without steps, found while robots were away,
   // wait for them (replanned by robot_back); the chat says so.
   void note_goals_waiting_for_robots(const ProposedPlan& plan, const std::set<std::string>& goals_before,
@@ -227,6 +231,7 @@ class Brain {
   // goal -> robots away when it was found infeasible. Journaled (GoalsWaiting records, erased on
   // replaying robot_back triggers) so that a restarted task manager still replans them.
   std::map<std::string, std::set<std::string>> waiting_for_robots_;
+  std::set<std::string> replanned_goals_;  // while a trigger naming goals is handled
   std::vector<journal::Record> pending_;  // accepted inputs held until the robots have reported
   std::chrono::steady_clock::time_point discovery_deadline_;
   bool told_waiting_ = false;

@@ -3,6 +3,7 @@
 // status), the scenario's rules and the bounded chat history.
 #pragma once
 
+#include <set>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -16,11 +17,13 @@
 
 namespace comuros::task_manager {
 
-nlohmann::json goals_json(const Mission& mission);
+// Goals in `given_up` are marked "given_up": planners leave them (Brain::given_up_goals).
+nlohmann::json goals_json(const Mission& mission, const std::set<std::string>& given_up = {});
 nlohmann::json steps_json(const Mission& mission);  // without cancelled steps
 
 PlanningInput make_planning_input(const scenario::Scenario& scenario, const Belief& belief, const Mission& mission,
-                                  const ChatHistory* history, const std::string& command, const nlohmann::json& events);
+                                  const ChatHistory* history, const std::string& command, const nlohmann::json& events,
+                                  const std::set<std::string>& given_up = {});
 
 Planner::MissionView mission_view(const Mission& mission);
 
