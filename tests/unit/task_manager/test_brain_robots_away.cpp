@@ -44,17 +44,24 @@ TEST_F(Fixture, ACommandPlannedWhileItsIdleRobotWasAwayIsPlannedAgainWhenTheRobo
   EXPECT_EQ(ports.requests.size(), 2u) << ports.chat_dump();
 }
 
+// Every finished goal leaves the live mission at once; robot_dog goes away and its
+// carry, commanded meanwhile, is found infeasible: g1 waits for it.
+BrainOptions carry_waits_for_the_dog(Fixture& f) {
+  BrainOptions options;
+  options.live_finished_goals = 0;
+  f.start(options);
+  f.brain->on_robot_gone("robot_dog");
+  f.ports.replies.push_back(plan_json("new1", "infeasible", {}, "robot_dog is not available",
+                                      "robot_dog carry the green object to (4, 0)"));
+  f.say("c1", "robot_dog carry the green object to (4, 0)");
+  EXPECT_TRUE(f.ports.said("Goal(s) g1 wait for robot_dog")) << f.ports.chat_dump();
+  return options;
+}
+
 // An infeasible goal that waits for its robot is not finished: finished goals
 // leaving the live mission (BrainOptions::live_finished_goals) must not take it.
 TEST_F(Fixture, AGoalWaitingForItsRobotStaysInTheLiveMissionWhileOthersFinish) {
-  BrainOptions options;
-  options.live_finished_goals = 0;
-  start(options);
-  brain->on_robot_gone("robot_dog");
-  ports.replies.push_back(plan_json("new1", "infeasible", {}, "robot_dog is not available",
-                                    "robot_dog carry the green object to (4, 0)"));
-  say("c1", "robot_dog carry the green object to (4, 0)");
-  ASSERT_TRUE(ports.said("Goal(s) g1 wait for robot_dog")) << ports.chat_dump();
+  carry_waits_for_the_dog(*this);
   ports.replies.push_back(plan_json("new1", "independent", {step_json("s1", "task", {"waffle"}, "go to bottle", {}, "new1")}));
   say("c2", "waffle go to the bottle");
   status("t1", "waffle", TASK_COMPLETED);  // g2 finished: it leaves the live mission, g1 stays
@@ -70,14 +77,7 @@ TEST_F(Fixture, AGoalWaitingForItsRobotStaysInTheLiveMissionWhileOthersFinish) {
 // was away still keeps g1 in its live mission and replans it when robot_dog reports
 // (before, the restarted task manager left g1 FAILED for ever).
 TEST_F(Fixture, AGoalWaitingForItsRobotIsReplannedWhenTheRobotIsBackAfterARestart) {
-  BrainOptions options;
-  options.live_finished_goals = 0;
-  start(options);
-  brain->on_robot_gone("robot_dog");
-  ports.replies.push_back(plan_json("new1", "infeasible", {}, "robot_dog is not available",
-                                    "robot_dog carry the green object to (4, 0)"));
-  say("c1", "robot_dog carry the green object to (4, 0)");
-  ASSERT_TRUE(ports.said("Goal(s) g1 wait for robot_dog")) << ports.chat_dump();
+  const BrainOptions options = carry_waits_for_the_dog(*this);
   ports.replies.push_back(plan_json("g1", "independent",
                                     {step_json("s1", "task", {"robot_dog"}, "carry green_object to (4,0)", {}, "g1")}));
   start(options);  // restarted on the same journal; robot_dog's agent reports again
