@@ -35,6 +35,12 @@ TEST(HardwareExperiment, RecoversTheFallenObjectAndResumesBothTasks) {
   ASSERT_FALSE(report["tasks"].empty());
   for (const auto& task : report["tasks"]) EXPECT_EQ(task["status"], "COMPLETED") << task.dump();
   ASSERT_EQ(report["goals"].size(), 2u);
+  // Both commands are independent tasks when given; the recovery makes them one sequential plan.
+  for (const auto& goal : report["goals"]) {
+    ASSERT_FALSE(goal["classifications"].empty()) << goal.dump();
+    EXPECT_EQ(goal["classifications"][0], "independent") << goal.dump();
+    EXPECT_EQ(goal["classification"], goal["classifications"].back()) << goal.dump();
+  }
   std::set<std::string> roles;
   for (const auto& line : report["chat"]) roles.insert(line["role"].get<std::string>());
   for (const char* role : {"user", "task_manager", "event", "robot"}) EXPECT_EQ(roles.count(role), 1u) << role;

@@ -300,7 +300,9 @@ int demo_command(int argc, char** argv) {
     }
     for (const PlanGoal& goal : plan->goals()) {
       report["goals"].push_back({{"id", goal.id()}, {"text", goal.text()}, {"assignees", goal.assignees()},
-                                 {"classification", goal.classification()}, {"status", to_string(goal.state())}});
+                                 {"classification", goal.classification()},
+                                 {"classifications", observer.classifications_of(goal.id())},
+                                 {"status", to_string(goal.state())}});
     }
   }
   report["processes"] = json::array();

@@ -90,7 +90,17 @@ void MissionObserver::on_plan(const Plan& p) {
       if (leaving.count(step.goal()) > 0) retired_steps_.push_back(step);
     }
   }
+  for (const PlanGoal& goal : p.goals()) {
+    std::vector<std::string>& seen = classifications_[goal.id()];
+    if (seen.empty() || seen.back() != goal.classification()) seen.push_back(goal.classification());
+  }
   plan_ = p;
+}
+
+std::vector<std::string> MissionObserver::classifications_of(const std::string& goal_id) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto found = classifications_.find(goal_id);
+  return found == classifications_.end() ? std::vector<std::string>{} : found->second;
 }
 
 std::optional<Plan> MissionObserver::plan() const {

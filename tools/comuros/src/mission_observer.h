@@ -48,6 +48,10 @@ class MissionObserver {
   // user why and asks for help: a demo has nobody to give it), if any.
   std::optional<ChatRecord> planning_failure() const;
 
+  // Each goal's classifications in the order this observer saw them: as commanded,
+  // then each different one a replan gave it (a goal joins a sequential recovery).
+  std::vector<std::string> classifications_of(const std::string& goal_id) const;
+
   // Goals created by this command (origin), with their states.
   std::vector<PlanGoal> goals_of(const std::string& command_id) const;
   // Each failed success check, described; empty when all hold.
@@ -64,6 +68,7 @@ class MissionObserver {
   std::optional<Plan> plan_;
   std::vector<PlanGoal> retired_goals_;
   std::vector<PlanStep> retired_steps_;
+  std::map<std::string, std::vector<std::string>> classifications_;  // goal -> as seen, in order
   std::optional<WorldState> world_;
   std::vector<ChatRecord> chat_;
   std::set<std::string> chat_ids_;
