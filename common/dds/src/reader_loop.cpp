@@ -1,8 +1,13 @@
 #include "comuros/dds/reader_loop.h"
 
+#include <algorithm>
+
 #include <fastdds/dds/core/condition/StatusCondition.hpp>
 #include <fastdds/dds/core/status/StatusMask.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/topic/TopicDescription.hpp>
+#include <spdlog/spdlog.h>
 
 namespace comuros::dds {
 
@@ -27,19 +32,48 @@ ReaderLoop::~ReaderLoop() {
   waitset_.detach_condition(reader_.get_statuscondition());
 }
 
+// Idle, the loop sleeps until something triggers: no periodic drain (it was
+// every 200 ms per reader, 5 wake-ups a second per reader of every process;
+// docs/performance.md, "Idle wake-ups, session 7"). Data available wakes it
+// (Fast DDS sets the trigger after each new sample is in the history, and
+// take resets it before looking, so a sample that arrives during a drain
+// wakes the next wait). The exception is the time around a writer's match or
+// unmatch: Fast DDS 2.9 can hand over samples then without a data-available
+// trigger (held back behind a lost sample when their writer is dropped), and
+// with no bounded wait at all the multi-host rejoin test once failed 4 runs
+// of 4. So for kWriterEventWindow after a writer event the loop also drains
+// every kWriterEventPoll, and counts the drains that found samples no trigger
+// announced (untriggered_drains()).
 void ReaderLoop::run() {
+  using Clock = std::chrono::steady_clock;
   fdds::ConditionSeq active;
   // Samples that arrived before the thread started are drained first.
   drain_();
+  Clock::time_point poll_until{};
   while (!stopping_) {
-    // A bounded wait: besides never hanging shutdown on a lost trigger, the
-    // periodic drain is load-bearing. With no timeout (tried once) the
-    // multi-host rejoin test failed 4 runs of 4 (the rejoined robot's state
-    // stayed unseen; not analysed further): something can sit in the reader
-    // without a trigger, and the timeout bounds how long.
-    waitset_.wait(active, eprosima::fastrtps::Duration_t(0, 200000000));
+    const auto now = Clock::now();
+    const bool polling = now < poll_until;
+    if (polling) {
+      const auto left = std::min<Clock::duration>(kWriterEventPoll, poll_until - now);
+      const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(left).count();
+      waitset_.wait(active, eprosima::fastrtps::Duration_t(static_cast<int32_t>(ns / 1000000000),
+                                                           static_cast<uint32_t>(ns % 1000000000)));
+    } else {
+      waitset_.wait(active, eprosima::fastrtps::c_TimeInfinite);
+    }
     if (stopping_) break;
-    wake_.set_trigger_value(false);
+    const bool triggered = std::find(active.begin(), active.end(), &reader_.get_statuscondition()) != active.end();
+    const bool woken = std::find(active.begin(), active.end(), &wake_) != active.end();
+    if (woken) {
+      wake_.set_trigger_value(false);
+      poll_until = Clock::now() + kWriterEventWindow;
+    }
+    fdds::SampleInfo untaken;
+    if (polling && !triggered && reader_.get_first_untaken_info(&untaken) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      ++untriggered_drains_;
+      spdlog::debug("{}: unread samples without a data-available trigger (drain {} after a writer event)",
+                    reader_.get_topicdescription()->get_name(), untriggered_drains_.load());
+    }
     drain_();
   }
 }

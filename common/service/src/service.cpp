@@ -1,10 +1,13 @@
 #include "comuros/service/service.h"
 
+#include <fcntl.h>
+#include <poll.h>
 #include <unistd.h>
 
-#include <condition_variable>
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <mutex>
 
 #include "comuros/clock.h"
@@ -15,17 +18,43 @@ namespace comuros::service {
 
 namespace {
 
-std::mutex stop_mutex;
-std::condition_variable stop_signal;
 std::atomic<bool> stop_flag{false};
 
+// A stop wakes the waiting threads through a pipe: write() is
+// async-signal-safe (a condition variable's notify is not), so the waiters
+// block in poll() instead of waking every 50 ms to look at a flag (20 idle
+// wake-ups a second in every process; docs/performance.md, "Idle wake-ups,
+// session 7"). The byte is never read: the pipe stays readable, so every
+// waiter, now or later, returns.
+int stop_pipe[2] = {-1, -1};
+std::once_flag stop_pipe_once;
+
+void open_stop_pipe() {
+  std::call_once(stop_pipe_once, [] {
+    if (pipe2(stop_pipe, O_CLOEXEC | O_NONBLOCK) != 0) {
+      throw ConfigError(std::string("cannot create the stop pipe (pipe2: ") + std::strerror(errno) +
+                        "); is the process out of file descriptors? (ulimit -n)");
+    }
+  });
+}
+
+void signal_stop() {
+  stop_flag = true;
+  const char byte = 1;
+  // Non-blocking: a full pipe already wakes everyone. Nothing to do on failure.
+  [[maybe_unused]] const ssize_t written = write(stop_pipe[1], &byte, 1);
+}
+
 void on_signal(int) {
-  stop_flag = true;  // the waiting thread polls; notify is not async-signal-safe
+  const int saved = errno;  // a signal handler must not change errno
+  signal_stop();
+  errno = saved;
 }
 
 }  // namespace
 
 Service::Service(std::string name, std::string kind) : name_(std::move(name)), kind_(std::move(kind)) {
+  open_stop_pipe();
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   participant_ = std::make_unique<dds::Participant>(dds::ParticipantOptions::from_env(name_));
@@ -50,15 +79,20 @@ void Service::announce(const std::string& state, const std::string& detail) {
 }
 
 void Service::wait_for_stop() {
-  std::unique_lock<std::mutex> lock(stop_mutex);
-  while (!stop_flag) stop_signal.wait_for(lock, std::chrono::milliseconds(50));
+  pollfd readable{stop_pipe[0], POLLIN, 0};
+  while (!stop_flag) {
+    if (poll(&readable, 1, -1) < 0 && errno != EINTR) {
+      spdlog::error("waiting for a stop: poll failed ({}); stopping", std::strerror(errno));
+      return;
+    }
+  }
 }
 
 bool Service::stop_requested() const { return stop_flag; }
 
 void Service::request_stop() {
-  stop_flag = true;
-  stop_signal.notify_all();
+  open_stop_pipe();
+  signal_stop();
 }
 
 int run_main(const std::string& process_name, int (*body)(int, char**), int argc, char** argv) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <functional>
 #include <thread>
 
@@ -17,11 +18,21 @@ namespace comuros::dds {
 
 class ReaderLoop {
  public:
-  // `drain` is called on the loop's thread whenever data or instance changes are available.
+  // After a writer event (wake()), how long the loop keeps draining every
+  // kWriterEventPoll although nothing triggered, and how often (see run()).
+  static constexpr std::chrono::milliseconds kWriterEventWindow{3000};
+  static constexpr std::chrono::milliseconds kWriterEventPoll{200};
+
+  // `drain` is called on the loop's thread when data is available, when
+  // wake() was called, and during the window after a wake(); never otherwise.
   ReaderLoop(eprosima::fastdds::dds::DataReader& reader, std::function<void()> drain);
   ~ReaderLoop();  // stops and joins
-  // Drain now rather than at the next poll (any thread).
+  // A writer of this reader was matched, unmatched, lost or regained (any
+  // thread): drain now, and keep draining for kWriterEventWindow.
   void wake() { wake_.set_trigger_value(true); }
+  // Drains that found unread samples although no data-available trigger had
+  // fired (counted in the window after a writer event; logged at debug level).
+  uint64_t untriggered_drains() const { return untriggered_drains_; }
   ReaderLoop(const ReaderLoop&) = delete;
   ReaderLoop& operator=(const ReaderLoop&) = delete;
 
@@ -34,6 +45,7 @@ class ReaderLoop {
   eprosima::fastdds::dds::GuardCondition stop_;
   eprosima::fastdds::dds::GuardCondition wake_;
   std::atomic<bool> stopping_{false};
+  std::atomic<uint64_t> untriggered_drains_{0};
   std::thread thread_;
 };
 
