@@ -253,6 +253,7 @@ void Driver::submit(const DriverGoal& goal, Reply reply) {
   progress_ = nullptr;
   lock.unlock();
   wake_.notify_all();
+  stop_cv_.notify_all();  // the feedback loop: a goal runs now
 }
 
 void Driver::cancel(const std::string& goal_id, const std::string& reason) {
@@ -349,6 +350,12 @@ void Driver::worker() {
 void Driver::feedback_loop() {
   std::unique_lock<std::mutex> lock(mutex_);
   while (!stopping_ || current_) {
+    if (!current_) {
+      // Nothing runs: sleep until a goal is submitted or the driver stops
+      // (it woke every 500 ms for nothing; docs/performance.md, "Idle wake-ups, session 7").
+      stop_cv_.wait(lock, [&] { return stopping_ || current_.has_value(); });
+      continue;
+    }
     stop_cv_.wait_for(lock, 500ms);
     if (!current_ || job_pending_ || !feedback_) continue;
     const std::string id = current_->goal.goal_id();

@@ -192,9 +192,11 @@ struct DriverNode::Impl {
     {
       std::lock_guard<std::mutex> lock(mutex);
       have_world = true;
+      world_news = true;
       battery_level = battery.level();
     }
     world_seen.notify_all();
+    stop_signal.notify_all();  // the state thread: the state may have changed
   }
 
   // Same pose, descriptors, load and battery (the stamp aside).
@@ -208,43 +210,54 @@ struct DriverNode::Impl {
     return same;
   }
 
-  // Checked every 100 ms, written when it changed (or 1 s after the last
-  // write): an idle robot costs its readers nothing. Every agent reads every
+  // Written when it changed, and again kStateRefresh after the last write
+  // (agents and the task manager take a driver silent for 2.5 s as gone): an
+  // idle robot costs its readers one sample a second. Every agent reads every
   // driver's state, so with N robots an unchanged state written at 10 Hz made
-  // 10 N^2 deliveries a second for nothing. The topic is transient-local, so
-  // late joiners still get the latest; liveliness is DDS's (automatic).
+  // 10 N^2 deliveries a second for nothing. The thread wakes when a world
+  // state arrives (the only input of the state besides goal results, which
+  // write it themselves) or when the refresh is due, not at a fixed 10 Hz
+  // (docs/performance.md, "Idle wake-ups, session 7"). The topic is
+  // transient-local, so late joiners still get the latest.
   void publish_states() {
     std::unique_lock<std::mutex> lock(mutex);
     while (!stopping) {
+      world_news = false;
       lock.unlock();
-      write_state_if_changed();
+      const auto refresh_at = write_state_if_changed();
       check_agent();
+      // The agent's silence is checked at least every kAgentCheck.
+      const auto wake_at = std::min(refresh_at, std::chrono::steady_clock::now() + kAgentCheck);
       lock.lock();
-      stop_signal.wait_for(lock, 100ms, [&] { return stopping; });
+      stop_signal.wait_until(lock, wake_at, [&] { return stopping || world_news; });
     }
   }
 
-  // Writes the state the world shows now if it changed (or 1 s after the last write).
-  void write_state_if_changed() {
+  // Writes the state the world shows now if it changed (or kStateRefresh
+  // after the last write); returns when the next refresh is due.
+  std::chrono::steady_clock::time_point write_state_if_changed() {
     double level = 0.0;
     {
       std::lock_guard<std::mutex> lock(mutex);
       level = battery_level;
     }
+    const auto now = std::chrono::steady_clock::now();
     const auto world = port.latest();
-    if (!world) return;
+    if (!world) return now + kStateRefresh;
     const auto& caps = driver->capabilities();
     const auto state = make_driver_state(*world, robot, caps.has_posture, caps.has_arm, level, team);
-    if (!state) return;
+    if (!state) return now + kStateRefresh;
     std::lock_guard<std::mutex> lock(state_write_mutex);
-    const auto now = std::chrono::steady_clock::now();
-    if (last_state && same_state(*last_state, *state) && now - last_state_write < 1s) return;
+    if (last_state && same_state(*last_state, *state) && now - last_state_write < kStateRefresh) {
+      return last_state_write + kStateRefresh;
+    }
     if (Status s = state_writer.write(*state); !s) {
       spdlog::warn("{}", s.error().message);
-      return;
+      return now + std::chrono::milliseconds(100);  // try again soon
     }
     last_state = *state;
     last_state_write = now;
+    return now + kStateRefresh;
   }
 
   void agent_gone(const std::string& why) {
@@ -296,10 +309,13 @@ struct DriverNode::Impl {
   std::condition_variable world_seen;
   std::condition_variable stop_signal;
   bool have_world = false;
+  bool world_news = false;  // a world state arrived since the state thread last looked
   bool stopping = false;
   double battery_level = 1.0;
   bool shut_down = false;
   static constexpr std::chrono::milliseconds kAgentSilence{4000};
+  static constexpr std::chrono::milliseconds kAgentCheck{1000};   // how often the state thread checks it
+  static constexpr std::chrono::milliseconds kStateRefresh{1000};  // an unchanged state is written again after
   std::atomic<int64_t> last_agent_ns{0};  // steady clock of its agent's last RobotState; 0: none yet
   bool agent_silent = false;              // state thread only
   std::thread state_thread;

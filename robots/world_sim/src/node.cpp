@@ -44,7 +44,9 @@ struct WorldNode::Impl {
         replier(participant, topics::kWorldCommand, topics::kWorldReply,
                 [&node](const WorldCommand& request, WorldReplier::Reply reply) {
                   std::unique_lock<std::mutex> lock(node.mutex_);
+                  node.catch_up_idle();  // the command starts at the right simulated time
                   node.commanded_ = true;
+                  node.wake_.notify_all();
                   node.world_.command(to_command(request), [reply](const OpResult& result) {
                     WorldReply out;
                     out.ok(result.ok);
@@ -84,7 +86,11 @@ WorldNode::WorldNode(dds::Participant& participant, const scenario::Scenario& sc
 }
 
 WorldNode::~WorldNode() {
-  stopping_ = true;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stopping_ = true;
+  }
+  wake_.notify_all();
   if (thread_.joinable()) thread_.join();
   {
     std::unique_lock<std::mutex> lock(mutex_);
@@ -110,13 +116,43 @@ void WorldNode::deliver_finished(std::unique_lock<std::mutex>& lock) {
   lock.lock();
 }
 
+// Simulated time an idle world catches up in one go (beyond it the world
+// was not idle but stalled, and drops the time as a busy one does).
+constexpr std::chrono::seconds kMaxCatchUp{30};
+
+void WorldNode::catch_up_idle() {
+  if (!idle_next_tick_) return;
+  const auto now = std::chrono::steady_clock::now();
+  if (now > *idle_next_tick_) {
+    const auto behind = std::min<std::chrono::steady_clock::duration>(now - *idle_next_tick_, kMaxCatchUp);
+    const auto missed = behind / tick_period_;
+    // Nothing acts while idle: these steps only advance the simulated time
+    // (and fire a timed disruption that is due).
+    for (int64_t i = 0; i < missed * steps_per_tick_; ++i) world_.step(kStepSeconds);
+    *idle_next_tick_ += missed * tick_period_;
+  }
+}
+
+// A busy world steps every tick of wall time. A quiet one (no robot acting,
+// no command, nothing changed since the state it last wrote) sleeps until
+// its next idle state write, a command, a with_world call or a timed
+// disruption's moment, then steps the simulated time it slept through
+// (catch_up_idle, also run by a command before it changes the world). It
+// woke 20 times a second (50 at time scale 10) for nothing before
+// (docs/performance.md, "Idle wake-ups, session 7"). What it writes, and
+// when, is what the fixed-rate loop wrote: every step while busy, every
+// `idle_state_period_` while idle.
 void WorldNode::loop() {
   using clock = std::chrono::steady_clock;
   // Several simulated steps per wall tick only when one step would be shorter than 2 ms (scale > 25).
   const double step_wall_s = kStepSeconds / time_scale_;
-  const int steps_per_tick = std::max(1, static_cast<int>(std::ceil(0.002 / step_wall_s - 1e-9)));
-  const auto period = std::chrono::duration_cast<clock::duration>(
-      std::chrono::duration<double>(step_wall_s * steps_per_tick));
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    steps_per_tick_ = std::max(1, static_cast<int>(std::ceil(0.002 / step_wall_s - 1e-9)));
+    tick_period_ = std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(step_wall_s * steps_per_tick_));
+  }
+  const auto period = tick_period_;
+  const int steps_per_tick = steps_per_tick_;
   auto next = clock::now();
   auto next_snapshot = next;
   std::vector<EntityState> last_written;
@@ -129,9 +165,9 @@ void WorldNode::loop() {
       std::vector<EntityState> entities;
       for (const Entity& entity : world_.entities()) entities.push_back(to_entity_state(entity));
       const auto now = clock::now();
-      const bool due = commanded_ || world_.any_activity() || entities != last_written ||
-                       now - last_write >= idle_state_period_;
-      if (due) {
+      const bool busy = commanded_ || world_.any_activity() || entities != last_written;
+      node_touched_ = false;
+      if (busy || now - last_write >= idle_state_period_) {
         WorldState state;
         state.world(world_.name());
         state.sim_time(world_.sim_time());
@@ -152,11 +188,27 @@ void WorldNode::loop() {
         }
       }
       deliver_finished(lock);
+      next += period;
+      // Quiet: nothing acted or changed this tick, and no command came in meanwhile.
+      if (!busy && !commanded_ && !node_touched_ && !world_.any_activity() && !stopping_) {
+        auto until = last_write + idle_state_period_;
+        if (const auto at = world_.next_timed_disruption(); at && *at > world_.sim_time()) {
+          const auto wall = std::chrono::duration_cast<clock::duration>(
+              std::chrono::duration<double>((*at - world_.sim_time()) / time_scale_));
+          until = std::min(until, clock::now() + wall);
+        }
+        if (until > next) {
+          idle_next_tick_ = next;
+          wake_.wait_until(lock, until, [&] { return stopping_.load() || commanded_ || node_touched_; });
+          catch_up_idle();
+          next = *idle_next_tick_;
+          idle_next_tick_.reset();
+        }
+      }
     }
     if (snapshot) {
       if (Status saved = save_snapshot(snapshot_file_, *snapshot); !saved) spdlog::warn("{}", saved.error().message);
     }
-    next += period;
     const auto now = clock::now();
     if (next < now - std::chrono::milliseconds(200)) next = now;  // fell far behind: do not race to catch up
     std::this_thread::sleep_until(next);

@@ -681,6 +681,15 @@ bool World::any_activity() const {
   return false;
 }
 
+std::optional<double> World::next_timed_disruption() const {
+  std::optional<double> next;
+  for (const Disruption& disruption : disruptions_) {
+    if (disruption.fired || disruption.spec.action != "drop" || !(disruption.spec.after_s > 0.0)) continue;
+    if (!next || disruption.spec.after_s < *next) next = disruption.spec.after_s;
+  }
+  return next;
+}
+
 std::vector<Entity> World::entities() const {
   std::vector<Entity> out;
   out.reserve(robots_.size() + objects_.size() + places_.size());

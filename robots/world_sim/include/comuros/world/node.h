@@ -8,7 +8,9 @@
 #include <chrono>
 #include <filesystem>
 #include <memory>
+#include <condition_variable>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "comuros/dds/participant.h"
@@ -41,9 +43,16 @@ class WorldNode {
 
   double time_scale() const { return time_scale_; }
   // Runs `fn` on the world under the node's lock (for tests and diagnostics).
+  // An idle loop is woken, so a change made here is published at once.
   template <typename Fn>
   auto with_world(Fn&& fn) {
+    struct Wake {
+      WorldNode& node;
+      ~Wake() { node.wake_.notify_all(); }
+    } wake{*this};
     std::lock_guard<std::mutex> lock(mutex_);
+    catch_up_idle();
+    node_touched_ = true;
     return fn(world_);
   }
 
@@ -51,12 +60,21 @@ class WorldNode {
   struct Impl;
   void loop();
   void deliver_finished(std::unique_lock<std::mutex>& lock);
+  // Steps the simulated time an idle loop slept through, before anything
+  // changes the world (under mutex_; a no-op unless the loop is idle).
+  void catch_up_idle();
 
   double time_scale_;
   std::chrono::milliseconds idle_state_period_;
   std::filesystem::path snapshot_file_;
   std::mutex mutex_;
   bool commanded_ = false;  // a command arrived since the last state written (under mutex_)
+  bool node_touched_ = false;  // with_world ran since the loop last looked (under mutex_)
+  std::condition_variable wake_;  // an idle loop waits on it: commands, with_world and the stop notify it
+  // While the loop waits idle: its next tick was due at idle_next_tick_ (under mutex_).
+  std::optional<std::chrono::steady_clock::time_point> idle_next_tick_;
+  std::chrono::steady_clock::duration tick_period_{};
+  int steps_per_tick_ = 1;
   World world_;
   std::unique_ptr<Impl> impl_;
   std::atomic<bool> stopping_{false};

@@ -117,6 +117,9 @@ class World {
   void abort_all(const std::string& reason);
   // True while some robot is moving, changing posture, picking, placing or pushing.
   bool any_activity() const;
+  // The earliest simulated time at which an unfired timed disruption (a drop
+  // `after_s`) can fire, if any: an idle world must step by then.
+  std::optional<double> next_timed_disruption() const;
 
   std::vector<Entity> entities() const;
   std::optional<Entity> entity(const std::string& name) const;
