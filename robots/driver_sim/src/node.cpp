@@ -163,7 +163,7 @@ struct DriverNode::Impl {
                                                    // result, not up to 100 ms later: the agent reports the
                                                    // step finished with the state that shows it.
                                                    driver->submit(goal, [this, reply = std::move(reply)](DriverResult result) {
-                                                     write_state_if_changed();
+                                                     write_state_if_changed(/*at_once=*/true);
                                                      reply(std::move(result));
                                                    });
                                                  });
@@ -234,8 +234,10 @@ struct DriverNode::Impl {
   }
 
   // Writes the state the world shows now if it changed (or kStateRefresh
-  // after the last write); returns when the next refresh is due.
-  std::chrono::steady_clock::time_point write_state_if_changed() {
+  // after the last write); returns when the next write may be due. A changed
+  // state goes out at most every kStatePeriod (world states come at 20 Hz
+  // while robots move), unless `at_once` (a goal's result follows it).
+  std::chrono::steady_clock::time_point write_state_if_changed(bool at_once = false) {
     double level = 0.0;
     {
       std::lock_guard<std::mutex> lock(mutex);
@@ -251,6 +253,7 @@ struct DriverNode::Impl {
     if (last_state && same_state(*last_state, *state) && now - last_state_write < kStateRefresh) {
       return last_state_write + kStateRefresh;
     }
+    if (!at_once && last_state && now - last_state_write < kStatePeriod) return last_state_write + kStatePeriod;
     if (Status s = state_writer.write(*state); !s) {
       spdlog::warn("{}", s.error().message);
       return now + std::chrono::milliseconds(100);  // try again soon
@@ -316,6 +319,7 @@ struct DriverNode::Impl {
   static constexpr std::chrono::milliseconds kAgentSilence{4000};
   static constexpr std::chrono::milliseconds kAgentCheck{1000};   // how often the state thread checks it
   static constexpr std::chrono::milliseconds kStateRefresh{1000};  // an unchanged state is written again after
+  static constexpr std::chrono::milliseconds kStatePeriod{100};    // a changed one at most this often
   std::atomic<int64_t> last_agent_ns{0};  // steady clock of its agent's last RobotState; 0: none yet
   bool agent_silent = false;              // state thread only
   std::thread state_thread;
