@@ -9,9 +9,17 @@
 #include <fastdds/dds/topic/TopicDescription.hpp>
 #include <spdlog/spdlog.h>
 
+#include "comuros/env.h"
+
 namespace comuros::dds {
 
 namespace fdds = eprosima::fastdds::dds;
+
+std::chrono::milliseconds ReaderLoop::writer_event_window() {
+  static const std::chrono::milliseconds window(
+      env::integer("COMUROS_READER_EVENT_WINDOW_MS", kWriterEventWindow.count(), 0, 600000));
+  return window;
+}
 
 ReaderLoop::ReaderLoop(fdds::DataReader& reader, std::function<void()> drain)
     : reader_(reader), drain_(std::move(drain)) {
@@ -66,7 +74,7 @@ void ReaderLoop::run() {
     const bool woken = std::find(active.begin(), active.end(), &wake_) != active.end();
     if (woken) {
       wake_.set_trigger_value(false);
-      poll_until = Clock::now() + kWriterEventWindow;
+      poll_until = Clock::now() + writer_event_window();
     }
     fdds::SampleInfo untaken;
     if (polling && !triggered && reader_.get_first_untaken_info(&untaken) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {

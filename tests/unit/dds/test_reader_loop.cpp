@@ -4,7 +4,10 @@
 
 #include <atomic>
 #include <condition_variable>
+#include <functional>
+#include <memory>
 #include <mutex>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -14,8 +17,11 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 
+#include "comuros/dds/participant.h"
+#include "comuros/dds/qos.h"
 #include "comuros/dds/reader_loop.h"
 #include "comuros/dds/topics.h"
+#include "comuros/dds/types.h"
 #include "comuros/dds/writer.h"
 #include "comuros/testing/isolation.h"
 
@@ -56,7 +62,7 @@ class LoopedReader {
     ++drains_;
     ChatMessage message;
     fdds::SampleInfo info;
-    while (reader_->take_next_sample(&message, &info) == ReturnCode_t::RETCODE_OK) {
+    while (reader_->take_next_sample(&message, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -107,6 +113,19 @@ TEST(ReaderLoop, ASampleWrittenWhileTheDrainIsBusyIsDeliveredWithoutAPeriodicDra
     changed.notify_all();
     changed.wait(lock, [&] { return release; });  // busy: the second sample arrives meanwhile
   });
+  // Whatever fails below, the blocked callback is released before the loop is joined.
+  struct Release {
+    std::mutex& mutex;
+    std::condition_variable& changed;
+    bool& release;
+    ~Release() {
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        release = true;
+      }
+      changed.notify_all();
+    }
+  } release_at_end{mutex, changed, release};
   dds::Writer<ChatMessage> writer(participant, topics::kChat);
   ASSERT_TRUE(writer.wait_for_readers(1, 5s));
   ASSERT_TRUE(writer.write(line("first")));

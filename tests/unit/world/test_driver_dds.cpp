@@ -7,6 +7,7 @@
 #include <future>
 #include <memory>
 #include <mutex>
+#include <thread>
 #include <vector>
 
 #include "comuros/dds/reader.h"
@@ -137,6 +138,31 @@ TEST_F(DriverSim, WalkToAPointCompletes) {
   ASSERT_FALSE(s->descriptors().empty());
   EXPECT_EQ(s->descriptors()[0].key(), "posture");
   EXPECT_EQ(s->descriptors()[0].value(), "standing");
+}
+
+// An idle world sleeps (docs/performance.md, "Idle wake-ups, session 7") but
+// its simulated time keeps up with the wall clock, and a move sent after the
+// idle time starts then (it takes its own time, not the slept time).
+TEST_F(DriverSim, AnIdleWorldKeepsItsSimulatedTimeAndAMoveAfterItTakesItsOwnTime) {
+  const auto sim_now = [&] { return world_->with_world([](world::World& w) { return w.sim_time(); }); };
+  const auto wall_start = std::chrono::steady_clock::now();
+  const double sim_start = sim_now();
+  std::this_thread::sleep_for(1500ms);
+  const double sim_slept = sim_now() - sim_start;
+  const double wall_slept = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  // One tick (0.05 s simulated) either side at the ends of the interval.
+  EXPECT_NEAR(sim_slept, wall_slept * kScale, 0.2) << "the idle world's simulated time drifted";
+  const world::Entity before = entity("robot_dog");
+  std::this_thread::sleep_for(1500ms);  // idle again: the move below arrives at a sleeping world
+  const auto move_start = std::chrono::steady_clock::now();
+  DriverResult result = run(goal("robot_dog", "walk_to", {point("target", before.x + 1.0, before.y)}));
+  const double move_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - move_start).count();
+  ASSERT_EQ(result.code(), DRIVER_OK) << result.message();
+  EXPECT_NEAR(entity("robot_dog").x, before.x + 1.0, 1e-3);
+  // 1 m takes 1 m / speed of simulated time. Had the slept time been stepped
+  // after the move began, the dog would have covered the metre at once.
+  const double speed = world::RobotParams::from_spec(*scenario_.robot("robot_dog")).speed_mps;
+  EXPECT_GE(move_wall_s, 0.9 * (1.0 / speed) / kScale) << "the move jumped by the idle time";
 }
 
 TEST_F(DriverSim, RejectsUnknownPrimitivesWrongArgsAndRepeatsResultsByGoalId) {

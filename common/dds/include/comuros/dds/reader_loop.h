@@ -20,8 +20,11 @@ class ReaderLoop {
  public:
   // After a writer event (wake()), how long the loop keeps draining every
   // kWriterEventPoll although nothing triggered, and how often (see run()).
+  // COMUROS_READER_EVENT_WINDOW_MS overrides the window (0: none), for
+  // diagnosing missed triggers (docs/dds.md).
   static constexpr std::chrono::milliseconds kWriterEventWindow{3000};
   static constexpr std::chrono::milliseconds kWriterEventPoll{200};
+  static std::chrono::milliseconds writer_event_window();  // kWriterEventWindow unless overridden
 
   // `drain` is called on the loop's thread when data is available, when
   // wake() was called, and during the window after a wake(); never otherwise.
