@@ -189,8 +189,9 @@ void WorldNode::loop() {
       }
       deliver_finished(lock);
       next += period;
-      // Quiet: nothing acted or changed this tick, and no command came in meanwhile.
-      if (!busy && !commanded_ && !node_touched_ && !world_.any_activity() && !stopping_) {
+      // Quiet: nothing acted or changed this tick, and no command came in
+      // meanwhile (a snapshot taken this tick is saved first, below).
+      if (!busy && !snapshot && !commanded_ && !node_touched_ && !world_.any_activity() && !stopping_) {
         auto until = last_write + idle_state_period_;
         if (const auto at = world_.next_timed_disruption(); at && *at > world_.sim_time()) {
           const auto wall = std::chrono::duration_cast<clock::duration>(
