@@ -49,7 +49,8 @@ ReaderLoop::~ReaderLoop() {
 // unmatch: Fast DDS 2.9 can hand over samples then without a data-available
 // trigger (held back behind a lost sample when their writer is dropped), and
 // with no bounded wait at all the multi-host rejoin test once failed 4 runs
-// of 4. So for kWriterEventWindow after a writer event the loop also drains
+// of 4 (session 5; it passed 2 of 2 so in session 7, cause not found). So
+// for kWriterEventWindow after a writer event the loop also drains
 // every kWriterEventPoll, and counts the drains that found samples no trigger
 // announced (untriggered_drains()).
 void ReaderLoop::run() {
