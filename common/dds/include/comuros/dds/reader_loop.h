@@ -3,6 +3,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <functional>
 #include <thread>
 
@@ -17,11 +18,28 @@ namespace comuros::dds {
 
 class ReaderLoop {
  public:
-  // `drain` is called on the loop's thread whenever data or instance changes are available.
+  // After a writer event (wake()), how long the loop keeps draining every
+  // kWriterEventPoll although nothing triggered, and how often (see run()).
+  // COMUROS_READER_EVENT_WINDOW_MS overrides the window (0: none), for
+  // diagnosing missed triggers (docs/dds.md).
+  static constexpr std::chrono::milliseconds kWriterEventWindow{3000};
+  static constexpr std::chrono::milliseconds kWriterEventPoll{200};
+  static std::chrono::milliseconds writer_event_window();  // kWriterEventWindow unless overridden
+  // Outside that window the loop still drains once this long after its last
+  // wake-up: a last resort that bounds how long a sample whose trigger was lost
+  // (never seen so far) could sit unread. 0.1 wake-ups a second per reader.
+  static constexpr std::chrono::milliseconds kSafetyDrain{10000};
+
+  // `drain` is called on the loop's thread when data is available,
+  // when wake() was called, during the window after a wake(), and every kSafetyDrain when idle.
   ReaderLoop(eprosima::fastdds::dds::DataReader& reader, std::function<void()> drain);
   ~ReaderLoop();  // stops and joins
-  // Drain now rather than at the next poll (any thread).
+  // A writer of this reader was matched, unmatched, lost or regained (any
+  // thread): drain now, and keep draining for kWriterEventWindow.
   void wake() { wake_.set_trigger_value(true); }
+  // Drains that found unread samples although no data-available trigger had
+  // fired (in the window after a writer event: debug log; by the safety drain: warning).
+  uint64_t untriggered_drains() const { return untriggered_drains_; }
   ReaderLoop(const ReaderLoop&) = delete;
   ReaderLoop& operator=(const ReaderLoop&) = delete;
 
@@ -34,6 +52,7 @@ class ReaderLoop {
   eprosima::fastdds::dds::GuardCondition stop_;
   eprosima::fastdds::dds::GuardCondition wake_;
   std::atomic<bool> stopping_{false};
+  std::atomic<uint64_t> untriggered_drains_{0};
   std::thread thread_;
 };
 
