@@ -11,6 +11,7 @@
 #include <mutex>
 
 #include "comuros/clock.h"
+#include "comuros/service/heap_trim.h"
 #include "comuros/errors.h"
 #include "comuros/log.h"
 
@@ -80,11 +81,15 @@ void Service::announce(const std::string& state, const std::string& detail) {
 
 void Service::wait_for_stop() {
   pollfd readable{stop_pipe[0], POLLIN, 0};
+  const auto trim_every = heap_trim_period();
+  const int timeout_ms = trim_every.count() > 0 ? static_cast<int>(trim_every.count() * 1000) : -1;
   while (!stop_flag) {
-    if (poll(&readable, 1, -1) < 0 && errno != EINTR) {
+    const int ready = poll(&readable, 1, timeout_ms);
+    if (ready < 0 && errno != EINTR) {
       spdlog::error("waiting for a stop: poll failed ({}); stopping", std::strerror(errno));
       return;
     }
+    if (ready == 0) trim_heap();  // a quiet minute on this thread: the process's free pages go back
   }
 }
 

@@ -26,7 +26,8 @@ class Service {
   const std::string& name() const { return name_; }
 
   void announce(const std::string& state, const std::string& detail = "");  // starting | ready | stopping
-  // Blocks until SIGINT/SIGTERM or request_stop().
+  // Blocks until SIGINT/SIGTERM or request_stop(); meanwhile trims the heap every
+  // heap_trim_period() (heap_trim.h).
   void wait_for_stop();
   bool stop_requested() const;
   static void request_stop();
