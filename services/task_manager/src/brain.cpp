@@ -35,6 +35,12 @@ json events_json(const journal::Event& event) {
   return json::array({out});
 }
 
+// FAILED, or replanned as infeasible (no steps; PENDING whatever its earlier steps did): a goal
+// nothing works on until it is planned again.
+bool left_without_work(TaskState state, const Goal& goal) {
+  return state == TASK_FAILED || (state == TASK_PENDING && goal.classification == "infeasible");
+}
+
 std::string input_id(const journal::Record& record) {
   switch (record.body_case()) {
     case journal::Record::kCommand: return record.command().id();
@@ -180,7 +186,7 @@ void Brain::apply(const journal::Record& r) {
       if (step != nullptr && r.trigger().kind() == "failed") ++failure_replans_[step->goal];
       // The replan it triggers notes them again if need be (GoalsWaiting).
       if (r.trigger().kind() == "robot_back") {
-        for (const std::string& id : goals_to_replan_when_back()) waiting_for_robots_.erase(id);
+        for (const std::string& id : r.trigger().goals()) waiting_for_robots_.erase(id);
       }
       break;
     }
@@ -456,10 +462,10 @@ void Brain::handle_event(const journal::Event& event) {
     say("Event from " + event.source() + " noted; no task is active, so nothing changes.", event.id());
   } else {
     std::vector<std::string> folded;
+    std::set<std::string> retried;
     json events = events_json(event);
-    for (json& failure : take_failures_json(folded)) events.push_back(std::move(failure));
-    plan("", events, event.id(), true);
-    replanned_goals_.clear();
+    for (json& failure : take_failures_json(folded, retried)) events.push_back(std::move(failure));
+    plan("", events, event.id(), true, retried);
     for (const std::string& id : folded) finish(id);
   }
   finish(event.id());
@@ -468,18 +474,15 @@ void Brain::handle_event(const journal::Event& event) {
 void Brain::handle_trigger(const journal::Trigger& trigger) {
   // Raised only while the robot had unfinished work, so there is always something to replan.
   json events = json::array({{{"id", trigger.id()}, {"source", trigger.robot()}, {"text", trigger.text()}}});
-  replanned_goals_ = std::set<std::string>(trigger.goals().begin(), trigger.goals().end());
-  plan("", events, trigger.id(), true);
-  replanned_goals_.clear();
+  plan("", events, trigger.id(), true, std::set<std::string>(trigger.goals().begin(), trigger.goals().end()));
   finish(trigger.id());
 }
 
-std::set<std::string> Brain::given_up_goals() const {
+std::set<std::string> Brain::given_up_goals(const std::set<std::string>& retried) const {
   std::set<std::string> given_up;
   for (const Goal& goal : mission_.goals()) {
-    if (replanned_goals_.count(goal.id) > 0) continue;  // this round asks for it again (robot back)
-    const TaskState state = mission_.goal_state(goal.id);
-    if (state != TASK_FAILED && !(state == TASK_PENDING && goal.classification == "infeasible")) continue;
+    if (retried.count(goal.id) > 0) continue;  // this round asks for it again
+    if (!left_without_work(mission_.goal_state(goal.id), goal)) continue;
     // Infeasible when commanded, with no robot to wait for: the user was told why.
     const bool refused = goal.infeasible && waiting_for_robots_.count(goal.id) == 0;
     // "I stop retrying it. Tell me how to proceed."
@@ -490,13 +493,13 @@ std::set<std::string> Brain::given_up_goals() const {
   return given_up;
 }
 
-json Brain::take_failures_json(std::vector<std::string>& ids) {
+json Brain::take_failures_json(std::vector<std::string>& ids, std::set<std::string>& retried) {
   json events = json::array();
   for (const SettlingFailure& failure : settling_) {
     const journal::Trigger& t = failure.trigger;
     events.push_back({{"id", t.id()}, {"source", t.robot()}, {"text", t.text()}});
     ids.push_back(t.id());
-    replanned_goals_.insert(t.goals().begin(), t.goals().end());  // the caller clears them after its plan
+    retried.insert(t.goals().begin(), t.goals().end());
   }
   settling_.clear();
   return events;
@@ -510,9 +513,9 @@ void Brain::handle_due_failures(bool all) {
   if (!due) return;
   // Every failure waiting now is replanned in one round: they share the same belief.
   std::vector<std::string> ids;
-  json events = take_failures_json(ids);
-  plan("", events, ids.front(), true);
-  replanned_goals_.clear();
+  std::set<std::string> retried;
+  json events = take_failures_json(ids, retried);
+  plan("", events, ids.front(), true, retried);
   for (const std::string& id : ids) finish(id);
 }
 
@@ -583,7 +586,7 @@ bool Brain::waited_for(const std::string& robot) const {
                      [&](const auto& goal) { return goal.second.count(robot) > 0; });
 }
 
-std::vector<std::string> Brain::goals_to_replan_when_back() const {
+void Brain::robot_back(const std::string& robot) {
   // The replan while it was gone may have failed goals only it can do: look at them again. Also
   // those it found infeasible then (an existing goal replanned as "infeasible" gets no steps and
   // is PENDING whatever its earlier steps did, so it is not FAILED; found by `comuros soak`).
@@ -595,14 +598,8 @@ std::vector<std::string> Brain::goals_to_replan_when_back() const {
     const TaskState state = mission_.goal_state(goal.id);
     const bool waited = waiting_for_robots_.count(goal.id) > 0;
     if (goal.infeasible && !waited) continue;
-    const bool left_infeasible = state == TASK_PENDING && goal.classification == "infeasible";
-    if (state == TASK_FAILED || left_infeasible) failed.push_back(goal.id);
+    if (left_without_work(state, goal)) failed.push_back(goal.id);
   }
-  return failed;
-}
-
-void Brain::robot_back(const std::string& robot) {
-  const std::vector<std::string> failed = goals_to_replan_when_back();
   if (failed.empty()) return;
   journal::Record trigger;
   trigger.mutable_trigger()->set_id(unique_id("back"));
@@ -647,8 +644,10 @@ void Brain::robot_lost(const std::string& robot, const std::string& why) {
   dispatch();
 }
 
-bool Brain::plan(const std::string& command, const json& events, const std::string& trigger, bool replanning) {
-  const PlanningInput input = make_planning_input(scenario_, belief_, mission_, &history_, command, events, given_up_goals());
+bool Brain::plan(const std::string& command, const json& events, const std::string& trigger, bool replanning,
+                 const std::set<std::string>& retried) {
+  const PlanningInput input =
+      make_planning_input(scenario_, belief_, mission_, &history_, command, events, given_up_goals(retried));
   const Planner::MissionView view = mission_view(mission_);
   PlanningRound round = planner_.run(input, view, [this](const LlmRequest& request) {
     make_durable();

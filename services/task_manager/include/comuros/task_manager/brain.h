@@ -183,8 +183,12 @@ class Brain {
   // Failure triggers waiting for their settle time: handled when due (on_tick) or
   // folded into the replan of an event that comes first.
   void handle_due_failures(bool all);
-  nlohmann::json take_failures_json(std::vector<std::string>& ids);
-  bool plan(const std::string& command, const nlohmann::json& events, const std::string& trigger, bool replanning);
+  // The settling failures as events; their trigger ids into `ids`, the goals they retry into `retried`.
+  nlohmann::json take_failures_json(std::vector<std::string>& ids, std::set<std::string>& retried);
+  // `retried`: goals this round is asked to plan again (a failure's or a robot's return), which
+  // the planning context does not mark given up.
+  bool plan(const std::string& command, const nlohmann::json& events, const std::string& trigger, bool replanning,
+            const std::set<std::string>& retried = {});
   // Records and sends every step that may start; human steps are returned (to
   // ask for them in the chat at the right moment). True if any was dispatched.
   bool dispatch_ready(std::vector<std::string>& human_calls);
@@ -194,11 +198,9 @@ class Brain {
   void robot_lost(const std::string& robot, const std::string& why);
   void robot_back(const std::string& robot);  // a lost robot reports again: replan failed goals
   bool waited_for(const std::string& robot) const;  // a goal waits for this robot (waiting_for_robots_)
-  std::vector<std::string> goals_to_replan_when_back() const;  // robot_back's goals, also on replay
   // Unfinished goals a plan leaves (the planning context marks them "given_up"): infeasible when
-  // commanded and waiting for no robot, or failed max_failure_replans times; not those the
-  // trigger being handled replans (replanned_goals_).
-  std::set<std::string> given_up_goals() const;
+  // commanded and waiting for no robot, or failed max_failure_replans times; not those in `retried`.
+  std::set<std::string> given_up_goals(const std::set<std::string>& retried) const;
   // After a plan: its infeasible goals without steps, found while robots were away,
   // wait for them (replanned by robot_back); the chat says so.
   void note_goals_waiting_for_robots(const ProposedPlan& plan, const std::set<std::string>& goals_before,
@@ -231,7 +233,6 @@ class Brain {
   // goal -> robots away when it was found infeasible. Journaled (GoalsWaiting records, erased on
   // replaying robot_back triggers) so that a restarted task manager still replans them.
   std::map<std::string, std::set<std::string>> waiting_for_robots_;
-  std::set<std::string> replanned_goals_;  // while a trigger naming goals is handled
   std::vector<journal::Record> pending_;  // accepted inputs held until the robots have reported
   std::chrono::steady_clock::time_point discovery_deadline_;
   bool told_waiting_ = false;
