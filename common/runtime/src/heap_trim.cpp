@@ -1,10 +1,10 @@
-#include "comuros/service/heap_trim.h"
+#include "comuros/heap_trim.h"
 
 #include <malloc.h>
 
 #include "comuros/env.h"
 
-namespace comuros::service {
+namespace comuros {
 
 std::chrono::seconds heap_trim_period() {
   static const std::chrono::seconds period(env::integer("COMUROS_HEAP_TRIM_S", 60, 0, 86400));
@@ -13,4 +13,4 @@ std::chrono::seconds heap_trim_period() {
 
 void trim_heap() { malloc_trim(0); }
 
-}  // namespace comuros::service
+}  // namespace comuros

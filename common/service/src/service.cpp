@@ -11,7 +11,7 @@
 #include <mutex>
 
 #include "comuros/clock.h"
-#include "comuros/service/heap_trim.h"
+#include "comuros/heap_trim.h"
 #include "comuros/errors.h"
 #include "comuros/log.h"
 

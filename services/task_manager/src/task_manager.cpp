@@ -1,9 +1,10 @@
 #include "comuros/task_manager/task_manager.h"
 
-#include <malloc.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+
+#include "comuros/heap_trim.h"
 
 namespace comuros::task_manager {
 
@@ -99,7 +100,7 @@ void TaskManager::run() {
   brain_.recover();
   // Replaying a long journal held every record at once; they are freed now: give
   // the pages back instead of keeping the peak for the rest of the run (glibc).
-  malloc_trim(0);
+  trim_heap();
   history_replier_ = std::make_unique<dds::Replier<ChatHistoryRequest, ChatHistoryReply>>(
       participant_, topics::kChatHistoryRequest, topics::kChatHistoryReply,
       [this](const ChatHistoryRequest& request, auto reply) { serve_chat_history(request, std::move(reply)); });

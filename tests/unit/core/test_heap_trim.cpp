@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "comuros/service/heap_trim.h"
+#include "comuros/heap_trim.h"
 
-namespace comuros::service {
+namespace comuros {
 namespace {
 
 long resident_kb() {
@@ -51,4 +51,4 @@ TEST(HeapTrim, ThePeriodComesFromTheEnvironmentAndDefaultsToAMinute) {
 }
 
 }  // namespace
-}  // namespace comuros::service
+}  // namespace comuros

@@ -7,7 +7,7 @@
 
 #include <chrono>
 
-namespace comuros::service {
+namespace comuros {
 
 // COMUROS_HEAP_TRIM_S (seconds, default 60; 0 = never).
 std::chrono::seconds heap_trim_period();
@@ -15,4 +15,4 @@ std::chrono::seconds heap_trim_period();
 // malloc_trim(0): every arena's free pages are returned.
 void trim_heap();
 
-}  // namespace comuros::service
+}  // namespace comuros
