@@ -273,6 +273,10 @@ static dds_qos_t *topic_qos(int state_profile, int depth) {
     dds_qset_durability(qos, DDS_DURABILITY_TRANSIENT_LOCAL);
     dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 1);
     dds_qset_liveliness(qos, DDS_LIVELINESS_AUTOMATIC, DDS_SECS(3));
+    /* The state is written every 100 ms; the agent's reader requests a
+       deadline, so a writer offering none would never match it (topics.h,
+       kDriverStateDeadline: offer at most 2 s). */
+    dds_qset_deadline(qos, DDS_SECS(2));
   } else {
     dds_qset_durability(qos, DDS_DURABILITY_VOLATILE);
     dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, depth);

@@ -1,9 +1,13 @@
 #include "comuros/dds/qos.h"
 
+#include <string>
+
 #include <algorithm>
 
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+
+#include "comuros/errors.h"
 
 namespace comuros::dds {
 
@@ -55,6 +59,8 @@ void apply(const QosOptions& options, fdds::DataWriterQos& qos, std::chrono::mil
   qos.reliable_writer_qos().times.heartbeatPeriod = Duration_t(0, 100000000);
   qos.reliable_writer_qos().times.nackResponseDelay = Duration_t(0, 5000000);
   qos.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
+  // Offered by every writer; readers request none (always compatible) unless they ask (request_deadline).
+  if (options.deadline.count() > 0) qos.deadline().period = to_duration(options.deadline);
   apply_memory_policy(qos);
 }
 
@@ -62,6 +68,23 @@ void apply(const QosOptions& options, fdds::DataReaderQos& qos, std::chrono::mil
   apply_common(options, qos, lease);
   qos.reliable_reader_qos().times.heartbeatResponseDelay = Duration_t(0, 5000000);
   apply_memory_policy(qos);
+}
+
+void request_deadline(const char* topic, const QosOptions& options, std::chrono::milliseconds requested,
+                      fdds::DataReaderQos& qos) {
+  if (options.deadline.count() <= 0) {
+    throw DdsError(std::string("topic ") + topic +
+                   " has no deadline, so its writers offer none and a reader asking for one would match no writer; "
+                   "give the topic a deadline in topics.h (QosOptions::with_deadline) or read it without one");
+  }
+  const std::chrono::milliseconds period = requested.count() > 0 ? requested : options.deadline;
+  if (period < options.deadline) {
+    throw DdsError(std::string("a reader of ") + topic + " asks for a deadline of " + std::to_string(period.count()) +
+                   " ms, shorter than the " + std::to_string(options.deadline.count()) +
+                   " ms its writers offer: it would match no writer; ask for at least " +
+                   std::to_string(options.deadline.count()) + " ms");
+  }
+  qos.deadline().period = to_duration(period);
 }
 
 }  // namespace comuros::dds

@@ -22,6 +22,22 @@ std::vector<ReaderEvents::WriterEvent> ReaderEvents::take_events() {
   return out;
 }
 
+std::vector<HandleBytes> ReaderEvents::take_deadline_misses() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<HandleBytes> out;
+  out.swap(deadline_misses_);
+  return out;
+}
+
+void ReaderEvents::on_requested_deadline_missed(fdds::DataReader*, const fdds::RequestedDeadlineMissedStatus& status) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    // Bounded: a reader that stopped draining must not grow this without end.
+    if (deadline_misses_.size() < 4096) deadline_misses_.push_back(handle_bytes(status.last_instance_handle));
+  }
+  if (nudge_) nudge_();
+}
+
 void ReaderEvents::push(const eprosima::fastrtps::rtps::InstanceHandle_t& writer, bool alive) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -49,10 +65,22 @@ void ReaderEvents::on_subscription_matched(fdds::DataReader*, const fdds::Subscr
 }
 
 void ReaderEvents::on_requested_incompatible_qos(fdds::DataReader*, const fdds::RequestedIncompatibleQosStatus& status) {
-  // Silent in Fast DDS otherwise: the writer just never matches.
-  spdlog::warn("{}: a writer offers QoS this reader cannot accept (policy id {}); liveliness leases come from "
-               "COMUROS_LEASE_MS (or the profile's leaseDuration), which must be the same in every process",
-               topic_, static_cast<int>(status.last_policy_id));
+  // Silent in Fast DDS otherwise: the writer just never matches. The two a deployment can get wrong:
+  const char* hint = "";
+  switch (status.last_policy_id) {
+    case fdds::DEADLINE_QOS_POLICY_ID:
+      hint = ": the deadline; the writer offers none or a longer one than this reader asks for (a driver outside "
+             "this project must offer its topic's deadline, docs/dds.md \"Deadlines\")";
+      break;
+    case fdds::LIVELINESS_QOS_POLICY_ID:
+      hint = ": liveliness; leases come from COMUROS_LEASE_MS (or the profile's leaseDuration), which must be the "
+             "same in every process";
+      break;
+    default:
+      break;
+  }
+  spdlog::warn("{}: a writer offers QoS this reader cannot accept (policy id {}{})", topic_,
+               static_cast<int>(status.last_policy_id), hint);
 }
 
 }  // namespace comuros::dds

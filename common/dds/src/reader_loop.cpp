@@ -28,6 +28,7 @@ ReaderLoop::ReaderLoop(fdds::DataReader& reader, std::function<void()> drain)
   waitset_.attach_condition(condition);
   waitset_.attach_condition(stop_);
   waitset_.attach_condition(wake_);
+  waitset_.attach_condition(nudge_);
   thread_ = std::thread([this] { run(); });
 }
 
@@ -35,6 +36,7 @@ ReaderLoop::~ReaderLoop() {
   stopping_ = true;
   stop_.set_trigger_value(true);
   if (thread_.joinable()) thread_.join();
+  waitset_.detach_condition(nudge_);
   waitset_.detach_condition(wake_);
   waitset_.detach_condition(stop_);
   waitset_.detach_condition(reader_.get_statuscondition());
@@ -78,8 +80,10 @@ void ReaderLoop::run() {
       wake_.set_trigger_value(false);
       poll_until = Clock::now() + writer_event_window();
     }
+    const bool nudged = std::find(active.begin(), active.end(), &nudge_) != active.end();
+    if (nudged) nudge_.set_trigger_value(false);
     fdds::SampleInfo untaken;
-    if (!triggered && !woken &&
+    if (!triggered && !woken && !nudged &&
         reader_.get_first_untaken_info(&untaken) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       ++untriggered_drains_;
       // In the window after a writer event this is the known Fast DDS case; outside it, only the

@@ -10,7 +10,6 @@ namespace comuros::agent {
 
 namespace {
 
-constexpr std::size_t kRememberedAssignments = 4096;
 const char* const kStoppedByTaskManager = "stopped by task manager";
 
 bool same_state(const DriverState& a, const DriverState& b) {
@@ -54,12 +53,7 @@ void AgentCore::on_assignment(const TaskAssignment& assignment) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (stopping_) return;
-    if (!seen_.insert(assignment.assignment_id()).second) return;  // each assignment once
-    seen_order_.push_back(assignment.assignment_id());
-    if (seen_order_.size() > kRememberedAssignments) {
-      seen_.erase(seen_order_.front());
-      seen_order_.pop_front();
-    }
+    if (!seen_.insert(assignment.assignment_id())) return;  // each assignment once
     auto command = std::make_shared<Command>();
     command->assignment = assignment;
     if (assignment.kind() == STEP_STOP) {
@@ -107,8 +101,20 @@ void AgentCore::on_driver_state(const DriverState& state) {
   // stream is how the task manager and the driver tell this agent is alive
   // (a killed process's DDS instances do not always end on this stack).
   const auto now = std::chrono::steady_clock::now();
-  if (driver_state_ && same_state(*driver_state_, state) && now - last_published_ < std::chrono::seconds(1)) return;
+  if (!driver_gone_ && driver_state_ && same_state(*driver_state_, state) &&
+      now - last_published_ < std::chrono::seconds(1)) {
+    return;
+  }
+  if (driver_gone_) spdlog::info("{}: its driver is back", config_.robot.name);
+  driver_gone_ = false;
   driver_state_ = state;
+  publish_robot_state_locked();
+}
+
+void AgentCore::on_driver_gone(const std::string& why) {
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  if (!driver_gone_) spdlog::warn("{}: not available: {}", config_.robot.name, why);
+  driver_gone_ = true;
   publish_robot_state_locked();
 }
 
@@ -131,9 +137,11 @@ void AgentCore::publish_robot_state_locked() {
   state.carrying(driver_state_->carrying());
   state.holding(driver_state_->holding());
   state.battery(driver_state_->battery());
-  state.mode(offline_ ? "offline" : mode_);
-  state.current_task(offline_ ? "" : current_task_);
-  state.available(!offline_);
+  // A robot without its driver can do nothing: the task manager replans its work.
+  const bool available = !offline_ && !driver_gone_;
+  state.mode(offline_ ? "offline" : driver_gone_ ? "driver_gone" : mode_);
+  state.current_task(available ? current_task_ : "");
+  state.available(available);
   state.stamp(wall_now_s());
   last_published_ = std::chrono::steady_clock::now();
   outputs_.robot_state(state);

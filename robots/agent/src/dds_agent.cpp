@@ -92,19 +92,7 @@ struct PendingCall {
 
 }  // namespace
 
-void DdsDriverPort::on_driver_state(bool alive) {
-  if (alive) last_state_ns_ = std::chrono::steady_clock::now().time_since_epoch().count();
-  driver_present_ = alive;
-}
-
-// Gone (liveliness) or silent: drivers write their state at least once a
-// second, and a killed process's instances do not reliably end here.
-bool DdsDriverPort::driver_alive() const {
-  const int64_t last_ns = last_state_ns_.load();
-  if (last_ns == 0) return driver_present_.load();  // no state yet: silence says nothing
-  const auto last = std::chrono::steady_clock::time_point(std::chrono::steady_clock::duration(last_ns));
-  return driver_present_.load() && std::chrono::steady_clock::now() - last < options_.driver_silence;
-}
+void DdsDriverPort::on_driver_state(bool alive) { driver_present_ = alive; }
 
 PrimitiveResult DdsDriverPort::execute(const DriverCall& call, const std::atomic<bool>& cancel) {
   if (!requester_.wait_for_service(options_.driver_discovery)) {
@@ -237,15 +225,23 @@ DdsAgent::DdsAgent(dds::Participant& participant, AgentConfig config, DdsAgentOp
       outputs_(participant) {
   const std::string robot = config.robot.name;
   core_ = std::make_unique<AgentCore>(std::move(config), llm_, driver_, outputs_);
+  // Gone (no writer left) or silent past the deadline: a killed process's
+  // instances do not reliably end here, so silence is what tells.
+  auto driver_gone = [this, robot](const DriverState& key, const char* why) {
+    if (key.robot() != robot) return;
+    driver_.on_driver_state(false);
+    core_->on_driver_gone(why);
+  };
   driver_states_ = std::make_unique<dds::Reader<DriverState>>(
       participant, topics::kDriverState,
       [this, robot](const DriverState& state) {
         if (state.robot() == robot) driver_.on_driver_state(true);
         core_->on_driver_state(state);
       },
-      [this, robot](const DriverState& key, dds::InstanceGone) {
-        if (key.robot() == robot) driver_.on_driver_state(false);
-      });
+      [driver_gone](const DriverState& key, dds::InstanceGone) { driver_gone(key, "its driver left DDS"); },
+      dds::Reader<DriverState>::Deadline{options.driver_silence, [driver_gone](const DriverState& key) {
+                                           driver_gone(key, "its driver is silent");
+                                         }});
   assignments_ = std::make_unique<dds::Reader<TaskAssignment>>(
       participant, topics::kTaskAssignment,
       [this](const TaskAssignment& assignment) { core_->on_assignment(assignment); });

@@ -145,17 +145,19 @@ struct DriverNode::Impl {
     // result any more and the task manager replans the robot's work: stop the
     // running goal instead of finishing it behind everyone's back. The
     // returning agent reads the real state from comuros/driver/state.
-    // Gone: the instance ended, or silent for kAgentSilence (agents pass the
-    // state on at least once a second; a killed process's instances do not
-    // reliably end on this DDS stack), checked by the state thread.
+    // Gone: the instance ended, or silent for kAgentSilence (the deadline
+    // requested: agents write the state at least every 2 s; a killed
+    // process's instances do not reliably end on this DDS stack).
     agent_reader = std::make_unique<dds::Reader<RobotState>>(
-        participant, topics::kRobotState,
-        [this](const RobotState& state) {
-          if (state.robot() == robot) last_agent_ns = std::chrono::steady_clock::now().time_since_epoch().count();
-        },
+        participant, topics::kRobotState, [](const RobotState&) {},
         [this](const RobotState& key, dds::InstanceGone) {
           if (key.robot() == robot) agent_gone("its robot_state instance ended");
-        });
+        },
+        dds::Reader<RobotState>::Deadline{kAgentSilence, [this](const RobotState& key) {
+                                            if (key.robot() != robot) return;
+                                            agent_gone("no robot_state from it for " +
+                                                       std::to_string(kAgentSilence.count()) + " ms");
+                                          }});
     goal_replier = std::make_unique<GoalReplier>(participant, topics::kDriverGoal, topics::kDriverResult,
                                                  [this](const DriverGoal& goal, GoalReplier::Reply reply) {
                                                    if (goal.robot() != robot) return;  // another robot's driver answers
@@ -225,11 +227,8 @@ struct DriverNode::Impl {
       world_news = false;
       lock.unlock();
       const auto refresh_at = write_state_if_changed();
-      check_agent();
-      // The agent's silence is checked at least every kAgentCheck.
-      const auto wake_at = std::min(refresh_at, std::chrono::steady_clock::now() + kAgentCheck);
       lock.lock();
-      stop_signal.wait_until(lock, wake_at, [&] { return stopping || world_news; });
+      stop_signal.wait_until(lock, refresh_at, [&] { return stopping || world_news; });
     }
   }
 
@@ -267,13 +266,6 @@ struct DriverNode::Impl {
     if (driver->running_goal().empty()) return;
     spdlog::warn("{}: its agent is gone ({}); stopping the running goal", robot, why);
     driver->cancel("", "the robot's agent is gone");
-  }
-
-  void check_agent() {
-    const auto last = std::chrono::steady_clock::time_point(std::chrono::steady_clock::duration(last_agent_ns.load()));
-    const bool silent = last_agent_ns.load() != 0 && std::chrono::steady_clock::now() - last > kAgentSilence;
-    if (silent && !agent_silent) agent_gone("no robot_state from it for " + std::to_string(kAgentSilence.count()) + " ms");
-    agent_silent = silent;
   }
 
   void stop_states() {
@@ -317,11 +309,8 @@ struct DriverNode::Impl {
   double battery_level = 1.0;
   bool shut_down = false;
   static constexpr std::chrono::milliseconds kAgentSilence{4000};
-  static constexpr std::chrono::milliseconds kAgentCheck{1000};   // how often the state thread checks it
   static constexpr std::chrono::milliseconds kStateRefresh{1000};  // an unchanged state is written again after
   static constexpr std::chrono::milliseconds kStatePeriod{100};    // a changed one at most this often
-  std::atomic<int64_t> last_agent_ns{0};  // steady clock of its agent's last RobotState; 0: none yet
-  bool agent_silent = false;              // state thread only
   std::thread state_thread;
 
   std::unique_ptr<dds::Reader<WorldState>> world_reader;

@@ -141,6 +141,7 @@ Brain::Brain(const scenario::Scenario& scenario, BrainOptions options, Journal& 
       history_(options.history),
       chat_log_(options.chat_kept),
       planner_(scenario, options),
+      seen_inputs_(options.remembered_inputs),
       discovery_deadline_(std::chrono::steady_clock::now() + options.robot_discovery),
       watchdog_(options.watchdog) {}
 
@@ -168,25 +169,33 @@ bool Brain::record(journal::Record record) {
   return true;
 }
 
+void Brain::accepted(const std::string& input_id) {
+  if (seen_inputs_.insert(input_id)) unhandled_.insert(input_id);
+}
+
 void Brain::apply(const journal::Record& r) {
   switch (r.body_case()) {
     case journal::Record::kHeader:
       mission_id_ = r.header().mission_id();
       break;
     case journal::Record::kCommand:
-      seen_inputs_.insert(r.command().id());
+      accepted(r.command().id());
       break;
     case journal::Record::kEvent:
-      seen_inputs_.insert(r.event().id());
+      accepted(r.event().id());
       if (r.event().relevant()) belief_.on_observations(observations_of(r.event()));
       break;
     case journal::Record::kTrigger: {
-      seen_inputs_.insert(r.trigger().id());
+      accepted(r.trigger().id());
       const Step* step = mission_.step(r.trigger().step());
       if (step != nullptr && r.trigger().kind() == "failed") ++failure_replans_[step->goal];
-      // The replan it triggers notes them again if need be (GoalsWaiting).
+      // The replan it triggers notes them again if need be (GoalsWaiting); what a human was
+      // asked to do for them is replanned too (robot_back).
       if (r.trigger().kind() == "robot_back") {
-        for (const std::string& id : r.trigger().goals()) waiting_for_robots_.erase(id);
+        for (const std::string& id : r.trigger().goals()) {
+          waiting_for_robots_.erase(id);
+          mission_.release_human_steps(id, "no longer needed: robot " + r.trigger().robot() + " is back");
+        }
       }
       break;
     }
@@ -197,7 +206,7 @@ void Brain::apply(const journal::Record& r) {
       break;
     case journal::Record::kPlan:
       last_trigger_ = r.plan().origin();
-      handled_.insert(r.plan().origin());
+      unhandled_.erase(r.plan().origin());
       mission_.apply(plan_of(r.plan()), r.plan().origin(), r.plan().supersede());
       break;
     case journal::Record::kDispatched:
@@ -208,11 +217,11 @@ void Brain::apply(const journal::Record& r) {
                          r.status().detail());
       break;
     case journal::Record::kHumanDone:
-      handled_.insert(r.human_done().command());
+      unhandled_.erase(r.human_done().command());
       mission_.on_human_done(r.human_done().step());
       break;
     case journal::Record::kHandled:
-      handled_.insert(r.handled().id());
+      unhandled_.erase(r.handled().id());
       break;
     case journal::Record::kChat: {
       const ChatMessage message = chat_message_of(r.chat());
@@ -288,7 +297,7 @@ void Brain::recover() {
   // robot has reported its state again (or before the next command or event).
   for (const journal::Record& r : journal_.recovered()) {
     const std::string id = input_id(r);
-    if (!id.empty() && handled_.count(id) == 0) pending_.push_back(r);
+    if (!id.empty() && unhandled_.count(id) > 0) pending_.push_back(r);
   }
   journal_.release_recovered();
   dispatch();
@@ -325,7 +334,7 @@ void Brain::handle_pending_inputs() {
   std::vector<journal::Record> pending;
   pending.swap(pending_);
   for (const journal::Record& r : pending) {
-    if (handled_.count(input_id(r)) == 0) handle_pending(r);
+    if (unhandled_.count(input_id(r)) > 0) handle_pending(r);
   }
   dispatch();
 }
@@ -381,7 +390,7 @@ void Brain::handle_pending(const journal::Record& r) {
 }
 
 void Brain::finish(const std::string& id) {
-  if (handled_.count(id) == 0) record(handled_record(id));
+  if (unhandled_.count(id) > 0) record(handled_record(id));
 }
 
 void Brain::on_chat(const ChatMessage& message) {
@@ -394,7 +403,7 @@ void Brain::on_chat(const ChatMessage& message) {
 
 void Brain::on_command(const UserCommand& command) {
   handle_pending_inputs();
-  if (command.id().empty() || seen_inputs_.count(command.id()) > 0) return;  // a repeat of an accepted command
+  if (command.id().empty() || seen_inputs_.contains(command.id())) return;  // a repeat of an accepted command
   if (Status checked = check_command(command, options_.input_limits); !checked) {
     // Refused before the journal: nothing accepted earlier changes. The text is never echoed.
     spdlog::warn("refused user command from '{}': {}", text::valid_utf8(command.source()) ? command.source() : "?",
@@ -443,7 +452,7 @@ void Brain::handle_command(const journal::Command& command) {
 
 void Brain::on_event(const ClassifiedEvent& event) {
   handle_pending_inputs();
-  if (event.id().empty() || seen_inputs_.count(event.id()) > 0) return;
+  if (event.id().empty() || seen_inputs_.contains(event.id())) return;
   if (Status checked = check_event(event, options_.input_limits); !checked) {
     spdlog::warn("dropped a classified event: {}", checked.error().message);
     return;
@@ -593,21 +602,38 @@ void Brain::robot_back(const std::string& robot) {
   // Goals infeasible from the start (`infeasible`) only if they were found so while robots were
   // away (waiting_for_robots_: a command given while its robot was lost); for the others nothing
   // changed.
-  std::vector<std::string> failed;
+  // Work given to a person while it was away goes back to the robots if nobody has reported it
+  // done yet: a human was the last resort (found by the crash test of a formation follower's
+  // driver, whose robot was lost before its step failed).
+  std::vector<std::string> failed, handed_back, released;
   for (const Goal& goal : mission_.goals()) {
     const TaskState state = mission_.goal_state(goal.id);
-    const bool waited = waiting_for_robots_.count(goal.id) > 0;
+    const auto waiting = waiting_for_robots_.find(goal.id);
+    const bool waited = waiting != waiting_for_robots_.end();
     if (goal.infeasible && !waited) continue;
-    if (left_without_work(state, goal)) failed.push_back(goal.id);
+    if (left_without_work(state, goal)) {
+      failed.push_back(goal.id);
+    } else if (waited && waiting->second.count(robot) > 0 && mission_.only_humans_work_on(goal.id)) {
+      handed_back.push_back(goal.id);
+      for (const std::string& step : mission_.open_human_steps(goal.id)) released.push_back(step);
+    }
   }
-  if (failed.empty()) return;
+  if (failed.empty() && handed_back.empty()) return;
   journal::Record trigger;
   trigger.mutable_trigger()->set_id(unique_id("back"));
   trigger.mutable_trigger()->set_kind("robot_back");
   trigger.mutable_trigger()->set_robot(robot);
   trigger.mutable_trigger()->set_text("robot " + robot + " is back and available again");
   for (const std::string& goal : failed) trigger.mutable_trigger()->add_goals(goal);
-  say("Robot " + robot + " is back; replanning the failed goal(s) " + text::join(failed, ", ") + ".", "");
+  for (const std::string& goal : handed_back) trigger.mutable_trigger()->add_goals(goal);
+  std::string text = "Robot " + robot + " is back; replanning";
+  if (!failed.empty()) text += " the failed goal(s) " + text::join(failed, ", ");
+  if (!failed.empty() && !handed_back.empty()) text += " and";
+  if (!handed_back.empty()) {
+    text += " goal(s) " + text::join(handed_back, ", ") + ", given to a human while it was away: human step(s) " +
+            text::join(released, ", ") + " no longer needed, thank you";
+  }
+  say(text + ".", "");
   if (record(trigger)) handle_trigger(trigger.trigger());
   publish_plan("robot " + robot + " back");
   dispatch();
@@ -687,13 +713,13 @@ bool Brain::plan(const std::string& command, const json& events, const std::stri
   dispatch_ready(human_calls);
   say(render(added, round.plan, round.warnings), trigger);
   call_humans(human_calls);
-  note_goals_waiting_for_robots(round.plan, goals_before, trigger);
+  note_goals_waiting_for_robots(round.plan, goals_before, added, trigger);
   publish_plan(round.plan.message);
   return true;
 }
 
 void Brain::note_goals_waiting_for_robots(const ProposedPlan& plan, const std::set<std::string>& goals_before,
-                                          const std::string& trigger) {
+                                          const std::vector<std::string>& added, const std::string& trigger) {
   std::set<std::string> away;
   for (const scenario::RobotSpec& robot : scenario_.robots) {
     if (!belief_.available(robot.name)) away.insert(robot.name);
@@ -711,15 +737,30 @@ void Brain::note_goals_waiting_for_robots(const ProposedPlan& plan, const std::s
   for (const Goal& goal : mission_.goals()) {
     if (goals_before.count(goal.id) == 0) note(goal);
   }
-  if (waiting.empty()) return;
+  std::vector<std::string> handed;  // to a person: taken back by robot_back
+  for (const std::string& id : added) {
+    const Step* step = mission_.step(id);
+    if (step == nullptr || step->kind != STEP_HUMAN || is_terminal(step->state)) continue;
+    if (std::find(handed.begin(), handed.end(), step->goal) == handed.end()) handed.push_back(step->goal);
+  }
+  if (waiting.empty() && handed.empty()) return;
   const std::vector<std::string> robots(away.begin(), away.end());
   journal::Record noted;
   for (const std::string& goal : waiting) noted.mutable_waiting()->add_goals(goal);
+  for (const std::string& goal : handed) noted.mutable_waiting()->add_goals(goal);
   for (const std::string& robot : robots) noted.mutable_waiting()->add_robots(robot);
   if (!record(noted)) return;
-  say("Goal(s) " + text::join(waiting, ", ") + " wait for " + text::join(robots, ", ") +
-          " to be available again; I replan them then. Tell me if you want something else instead.",
-      trigger);
+  if (!waiting.empty()) {
+    say("Goal(s) " + text::join(waiting, ", ") + " wait for " + text::join(robots, ", ") +
+            " to be available again; I replan them then. Tell me if you want something else instead.",
+        trigger);
+  }
+  if (!handed.empty()) {
+    say("Goal(s) " + text::join(handed, ", ") + " went to a human while " + text::join(robots, ", ") +
+            (robots.size() == 1 ? " is" : " are") +
+            " away; if one is back before the human reports done, I give the work back to the robots.",
+        trigger);
+  }
 }
 
 bool Brain::dispatch_ready(std::vector<std::string>& human_calls) {

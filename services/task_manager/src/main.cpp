@@ -53,7 +53,7 @@ int task_manager_main(int argc, char** argv) {
       static_cast<int64_t>(1000 * number_option(*args, "watchdog", 60, 0, 86400, "60")));
   options.brain.live_finished_goals =
       static_cast<size_t>(number_option(*args, "live-finished-goals", 10, 0, 100000, "10"));
-  options.brain.chat_kept = static_cast<size_t>(number_option(*args, "chat-kept", 2000, 1, 1000000, "2000"));
+  options.brain.chat_kept = static_cast<size_t>(number_option(*args, "chat-kept", 1000, 1, 1000000, "1000"));
   auto profile = task_manager::parse_profile(args->get("profile", "json"));
   if (!profile) throw ConfigError("--profile: " + profile.error().message);
   options.brain.profile = *profile;

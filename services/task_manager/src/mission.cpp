@@ -200,6 +200,35 @@ bool Mission::on_human_done(const std::string& step_id) {
   return true;
 }
 
+std::vector<std::string> Mission::open_human_steps(const std::string& goal_id) const {
+  std::vector<std::string> open;
+  for (const Step* step : steps_of(goal_id)) {
+    if (step->kind == STEP_HUMAN && !is_terminal(step->state)) open.push_back(step->id);
+  }
+  return open;
+}
+
+bool Mission::only_humans_work_on(const std::string& goal_id) const {
+  bool any_human = false;
+  for (const Step* step : steps_of(goal_id)) {
+    if (is_terminal(step->state)) continue;
+    if (step->kind != STEP_HUMAN) return false;
+    any_human = true;
+  }
+  return any_human;
+}
+
+std::vector<std::string> Mission::release_human_steps(const std::string& goal_id, const std::string& detail) {
+  std::vector<std::string> released;
+  for (Step& step : steps_) {
+    if (step.goal != goal_id || step.kind != STEP_HUMAN || is_terminal(step.state)) continue;
+    step.state = TASK_FAILED;
+    step.detail = detail;
+    released.push_back(step.id);
+  }
+  return released;
+}
+
 void Mission::on_step_finished(Step& finished) {
   if (finished.state != TASK_COMPLETED || finished.resumes.empty()) return;
   // Work that was interrupted is done once the step that resumed it is done.

@@ -27,15 +27,21 @@ TaskManager::TaskManager(dds::Participant& participant, const scenario::Scenario
     for (const auto& robot : scenario_.robots) robots.push_back(robot.name);
     identities_ = RobotIdentities::load(participant.options().security_dir, robots);
   }
+  dds::Reader<RobotState>::Deadline silence;
+  if (options_.robot_silence.count() > 0) {
+    silence.period = options_.robot_silence;
+    // Again every period while it stays silent: told once.
+    silence.on_missed = [this](const RobotState& key) {
+      if (!gone_robots_.insert(key.robot()).second) return;
+      spdlog::warn("no robot state from {} for {} ms: lost", key.robot(), options_.robot_silence.count());
+      enqueue(RobotGone{key.robot()});
+    };
+  }
   robot_reader_ = std::make_unique<dds::Reader<RobotState>>(
       participant, topics::kRobotState,
       [this](const RobotState& s, const GuidPrefixBytes& writer) {
         if (!speaks_for(writer, s.robot(), "robot_state")) return;
         if (gone_robots_.erase(s.robot()) > 0) spdlog::info("robot {} is back on comuros/robot_state", s.robot());
-        {
-          std::lock_guard<std::mutex> lock(queue_mutex_);
-          last_robot_state_[s.robot()] = std::chrono::steady_clock::now();
-        }
         enqueue(s);
       },
       [this](const RobotState& key, dds::InstanceGone why) {
@@ -43,7 +49,8 @@ TaskManager::TaskManager(dds::Participant& participant, const scenario::Scenario
                      why == dds::InstanceGone::kDisposed ? "disposed" : "no alive writer left (liveliness or lease)");
         gone_robots_.insert(key.robot());
         enqueue(RobotGone{key.robot()});
-      });
+      },
+      std::move(silence));
   status_reader_ = std::make_unique<dds::Reader<TaskStatus>>(
       participant, topics::kTaskStatus, [this](const TaskStatus& s, const GuidPrefixBytes& writer) {
         if (speaks_for(writer, s.robot(), "task_status")) enqueue(s);
@@ -104,12 +111,7 @@ void TaskManager::run() {
   history_replier_ = std::make_unique<dds::Replier<ChatHistoryRequest, ChatHistoryReply>>(
       participant_, topics::kChatHistoryRequest, topics::kChatHistoryReply,
       [this](const ChatHistoryRequest& request, auto reply) { serve_chat_history(request, std::move(reply)); });
-  auto next_silence_check = std::chrono::steady_clock::now();
   while (true) {
-    if (std::chrono::steady_clock::now() >= next_silence_check) {
-      check_silent_robots();
-      next_silence_check = std::chrono::steady_clock::now() + std::chrono::milliseconds(250);
-    }
     Input input;
     {
       std::unique_lock<std::mutex> lock(queue_mutex_);
@@ -135,26 +137,6 @@ void TaskManager::run() {
           else brain_.on_chat(item);
         },
         input);
-  }
-}
-
-void TaskManager::check_silent_robots() {
-  if (options_.robot_silence.count() <= 0) return;
-  std::vector<std::string> went_silent;
-  {
-    std::lock_guard<std::mutex> lock(queue_mutex_);
-    const auto now = std::chrono::steady_clock::now();
-    for (const auto& [robot, last] : last_robot_state_) {
-      if (now - last < options_.robot_silence) {
-        silent_robots_.erase(robot);
-      } else if (silent_robots_.insert(robot).second) {
-        went_silent.push_back(robot);
-      }
-    }
-  }
-  for (const std::string& robot : went_silent) {
-    spdlog::warn("no robot state from {} for {} ms: lost", robot, options_.robot_silence.count());
-    brain_.on_robot_gone(robot);
   }
 }
 

@@ -162,6 +162,37 @@ TEST(AgentCore, DriverStatesWithOutOfRangeValuesAreDropped) {
   ASSERT_EQ(outputs.states_copy().size(), 2u);
 }
 
+// Without its driver the robot can do nothing: the agent says so (and keeps
+// saying so at each call, so that its state does not go silent), and the
+// driver's next state, even an unchanged one, makes it available again.
+TEST(AgentCore, AGoneDriverMakesTheRobotUnavailableUntilItsNextState) {
+  testing::FakeLlmPort llm({"go_to({4, 0})"});
+  testing::FakeDriverPort driver;
+  testing::RecordingOutputs outputs;
+  AgentCore agent(config(), llm, driver, outputs);
+  DriverState state;
+  state.robot("waffle");
+  state.pose().x(1.0);
+  state.battery(0.5);
+  agent.on_driver_gone("its driver is silent");  // no driver state yet: nothing to report from
+  EXPECT_TRUE(outputs.states_copy().empty());
+  agent.on_driver_state(state);
+  agent.on_driver_gone("its driver is silent");
+  agent.on_driver_gone("its driver is silent");
+  auto states = outputs.states_copy();
+  ASSERT_EQ(states.size(), 3u);
+  for (std::size_t i = 1; i < states.size(); ++i) {
+    EXPECT_FALSE(states[i].available());
+    EXPECT_EQ(states[i].mode(), "driver_gone");
+    EXPECT_DOUBLE_EQ(states[i].pose().x(), 1.0);  // the last known pose
+  }
+  agent.on_driver_state(state);  // unchanged, yet it is back
+  states = outputs.states_copy();
+  ASSERT_EQ(states.size(), 4u);
+  EXPECT_TRUE(states.back().available());
+  EXPECT_EQ(states.back().mode(), "idle");
+}
+
 TEST(AgentCore, RobotStateComesFromTheDriverPlusModeAndTask) {
   testing::FakeLlmPort llm({"go_to({4, 0})"});
   testing::FakeDriverPort driver;

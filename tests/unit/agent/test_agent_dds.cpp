@@ -2,6 +2,7 @@
 // driver answer through Repliers; the test plays the task manager.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <map>
 #include <mutex>
@@ -205,6 +206,55 @@ TEST(AgentOverDds, RunsAnAssignmentAndHonoursAStop) {
   }
   EXPECT_EQ(llm_requests.load(), 2);
   agent.stop();
+}
+
+// The agent requests a deadline on its driver's state: when the driver falls
+// silent (killed, hung, cut off) the robot's state says "driver_gone", not
+// available, and keeps coming (the task manager must not take the agent for
+// dead); when the driver writes again the robot is available again.
+TEST(AgentOverDds, ASilentDriverIsReportedAndItsReturnToo) {
+  const auto isolation = comuros::testing::make_isolation();
+  dds::Participant world(comuros::testing::participant_options(isolation, "world"));
+  std::mutex mutex;
+  std::vector<RobotState> seen;
+  dds::Reader<RobotState> state_reader(world, topics::kRobotState, [&](const RobotState& s) {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (s.robot() == "waffle") seen.push_back(s);
+  });
+  auto count = [&](bool available) {
+    std::lock_guard<std::mutex> lock(mutex);
+    return std::count_if(seen.begin(), seen.end(), [&](const RobotState& s) { return s.available() == available; });
+  };
+  dds::Writer<DriverState> driver_states(world, topics::kDriverState);
+
+  dds::Participant agent_side(comuros::testing::participant_options(isolation, "agent"));
+  AgentConfig config;
+  config.robot.name = "waffle";
+  config.robot.type = "diff_drive_arm";
+  config.robot.primitives = testing::arm_primitives();
+  DdsAgentOptions options;
+  options.driver_silence = topics::kDriverStateDeadline;  // the shortest the topic allows
+  DdsAgent agent(agent_side, std::move(config), options);
+
+  ASSERT_TRUE(driver_states.wait_for_readers(1, 10s));
+  DriverState state;
+  state.robot("waffle");
+  state.battery(0.9);
+  ASSERT_TRUE(driver_states.write(state));
+  ASSERT_TRUE(eventually([&] { return count(true) > 0; }, 10s));
+  // Then silence: the deadline is missed once a period, each miss re-sent.
+  ASSERT_TRUE(eventually([&] { return count(false) >= 2; }, 15s));
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    EXPECT_EQ(seen.back().mode(), "driver_gone");
+    EXPECT_TRUE(seen.back().current_task().empty());
+  }
+  const auto available_before = count(true);
+  ASSERT_TRUE(driver_states.write(state));
+  ASSERT_TRUE(eventually([&] { return count(true) > available_before; }, 10s));
+  std::lock_guard<std::mutex> lock(mutex);
+  EXPECT_TRUE(seen.back().available());
+  EXPECT_EQ(seen.back().mode(), "idle");
 }
 
 }  // namespace

@@ -283,6 +283,26 @@ TEST_F(Fixture, RestartRebuildsTheMissionAndResendsUnfinishedWorkWithTheSameIds)
   EXPECT_EQ(ports.assigned("waffle"), std::vector<std::string>{"t2:go to robot_dog"});
 }
 
+// The ids remembered for dropping repeats are bounded (BrainOptions::remembered_inputs),
+// yet a restart on a journal with many more inputs than that handles none of them again:
+// what is pending is what was accepted and not handled, not what is not remembered.
+TEST_F(Fixture, MoreInputsThanRememberedAreNotHandledAgainAfterARestartAndRecentRepeatsAreDropped) {
+  BrainOptions options;
+  options.remembered_inputs = 3;
+  start(options);
+  for (int i = 1; i <= 6; ++i) {
+    ports.replies.push_back(plan_json("new1", "independent", {step_json("s1", "task", {"waffle"}, "go to bottle", {}, "new1")}));
+    say("c" + std::to_string(i), "waffle go to the bottle");
+    status("t" + std::to_string(i), "waffle", TASK_COMPLETED);
+  }
+  ASSERT_EQ(ports.requests.size(), 6u) << ports.chat_dump();
+  start(options);  // replays six commands, remembers the last three
+  EXPECT_EQ(ports.requests.size(), 6u) << "nothing is planned again\n" << ports.chat_dump();
+  say("c6", "waffle go to the bottle");  // a repeat within what DDS re-delivers
+  say("c4", "waffle go to the bottle");
+  EXPECT_EQ(ports.requests.size(), 6u) << ports.chat_dump();
+}
+
 TEST_F(Fixture, CommandAcceptedButNotPlannedBeforeACrashIsPlannedAfterRestart) {
   UserCommand command;
   command.id("c9");

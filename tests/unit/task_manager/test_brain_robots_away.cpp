@@ -177,5 +177,79 @@ TEST_F(Fixture, ACommandThatHoldsAlreadyIsCompletedAtOnce) {
   EXPECT_TRUE(ports.assignments.empty());
 }
 
+// A robot lost mid-step (its agent said "driver_gone" before its step failed): the
+// replan without it gives the work to a human. The robot is back before the human
+// reports done: the work goes back to the robots, and the human is told it is no
+// longer needed (found by the crash test of a formation follower's driver, where the
+// mission then waited for a person for ever).
+TEST_F(Fixture, WorkHandedToAHumanWhileItsRobotWasAwayGoesBackToTheRobotsWhenItReturns) {
+  const BrainOptions options;
+  ports.replies.push_back(plan_json("new1", "independent",
+                                    {step_json("s1", "task", {"robot_dog"}, "carry green_object to (4,0)", {}, "new1")}));
+  say("c1", "robot_dog carry the green object to (4, 0)");
+  status("t1", "robot_dog", TASK_IN_PROGRESS);
+  ports.replies.push_back(plan_json("g1", "independent",
+                                    {step_json("s1", "human", {"human"}, "carry green_object to (4,0)", {}, "g1")}));
+  RobotState gone = unavailable("robot_dog");
+  gone.mode("driver_gone");
+  brain->on_robot_state(gone);
+  ASSERT_EQ(ports.requests.size(), 2u) << ports.chat_dump();
+  EXPECT_TRUE(ports.said("Human help needed (t2)")) << ports.chat_dump();
+  EXPECT_TRUE(ports.said("Goal(s) g1 went to a human while robot_dog is away")) << ports.chat_dump();
+  // The agent's late FAILED changes nothing: the step was failed when the robot was lost.
+  status("t1", "robot_dog", TASK_FAILED, "failed: the driver of robot_dog went away during carry_to");
+  EXPECT_EQ(ports.requests.size(), 2u) << ports.chat_dump();
+  brain->on_robot_state(gone);  // still away (re-sent every deadline period): nothing new
+  EXPECT_EQ(ports.requests.size(), 2u) << ports.chat_dump();
+
+  ports.replies.push_back(plan_json("g1", "independent",
+                                    {step_json("s1", "task", {"robot_dog"}, "carry green_object to (4,0)", {}, "g1")}));
+  report_robot_states();  // the driver is back
+  EXPECT_TRUE(ports.said("Robot robot_dog is back; replanning goal(s) g1, given to a human while it was away: "
+                         "human step(s) t2 no longer needed"))
+      << ports.chat_dump();
+  ASSERT_EQ(ports.requests.size(), 3u) << ports.chat_dump();
+  EXPECT_EQ(ports.assigned("robot_dog").back(), "t3:carry green_object to (4,0)") << ports.chat_dump();
+  EXPECT_NE(brain->mission().step("t2")->detail.find("no longer needed: robot robot_dog is back"), std::string::npos)
+      << brain->mission().step("t2")->detail;
+  EXPECT_EQ(brain->mission().goal_state("g1"), TASK_IN_PROGRESS);
+  report_robot_states();  // taken back once: a further state plans nothing
+  EXPECT_EQ(ports.requests.size(), 3u) << ports.chat_dump();
+  // The human's late "done" is refused, politely; the robot finishes the goal.
+  UserCommand done;
+  done.id("c2");
+  done.kind(COMMAND_HUMAN_DONE);
+  done.ref("t2");
+  brain->on_command(done);
+  EXPECT_TRUE(ports.said("There is no open human step 't2'")) << ports.chat_dump();
+  status("t3", "robot_dog", TASK_COMPLETED);
+  EXPECT_EQ(brain->mission().goal_state("g1"), TASK_COMPLETED) << ports.chat_dump();
+
+  // Replayed from the journal, the restarted task manager has the same mission.
+  start(options);
+  EXPECT_EQ(ports.requests.size(), 3u) << ports.chat_dump();
+  EXPECT_EQ(brain->mission().goal_state("g1"), TASK_COMPLETED);
+}
+
+// Done by the human before the robot is back: nothing is taken back.
+TEST_F(Fixture, WorkAHumanReportedDoneIsNotTakenBackWhenTheRobotReturns) {
+  ports.replies.push_back(plan_json("new1", "independent",
+                                    {step_json("s1", "task", {"robot_dog"}, "carry green_object to (4,0)", {}, "new1")}));
+  say("c1", "robot_dog carry the green object to (4, 0)");
+  status("t1", "robot_dog", TASK_IN_PROGRESS);
+  ports.replies.push_back(plan_json("g1", "independent",
+                                    {step_json("s1", "human", {"human"}, "carry green_object to (4,0)", {}, "g1")}));
+  brain->on_robot_state(unavailable("robot_dog"));
+  UserCommand done;
+  done.id("c2");
+  done.kind(COMMAND_HUMAN_DONE);
+  done.ref("t2");
+  brain->on_command(done);
+  EXPECT_EQ(brain->mission().goal_state("g1"), TASK_COMPLETED) << ports.chat_dump();
+  report_robot_states();
+  EXPECT_EQ(ports.requests.size(), 2u) << ports.chat_dump();
+  EXPECT_FALSE(ports.said("no longer needed")) << ports.chat_dump();
+}
+
 }  // namespace
 }  // namespace comuros::task_manager

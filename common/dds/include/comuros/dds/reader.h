@@ -5,7 +5,9 @@
 // the latter (instance_writers.h), so the reader works it out itself.
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <chrono>
 #include <functional>
 #include <map>
 #include <memory>
@@ -45,12 +47,25 @@ class Reader {
   // The sample holds (at least) the key fields of the instance that is gone.
   using GoneCallback = std::function<void(const T& key, InstanceGone why)>;
 
-  Reader(Participant& participant, const TopicDef<T>& topic, SampleCallback on_sample, GoneCallback on_gone = {})
-      : Reader(participant, topic, std::move(on_sample), IdentifiedSampleCallback(), std::move(on_gone)) {}
+  // Told when an instance (its key fields are in the sample) got no sample for
+  // the deadline's period, and again every period while it stays silent; its
+  // next sample is delivered as usual. Only for topics with a deadline
+  // (QosOptions::deadline, which their writers offer); `period` 0 asks for that
+  // one, a longer one is fine, a shorter one is refused (DdsError).
+  using DeadlineCallback = std::function<void(const T& key)>;
+  struct Deadline {
+    std::chrono::milliseconds period{0};
+    DeadlineCallback on_missed;
+  };
+
+  Reader(Participant& participant, const TopicDef<T>& topic, SampleCallback on_sample, GoneCallback on_gone = {},
+         Deadline deadline = {})
+      : Reader(participant, topic, std::move(on_sample), IdentifiedSampleCallback(), std::move(on_gone),
+               std::move(deadline)) {}
   // The callback also gets the writer's participant (for identity checks).
   Reader(Participant& participant, const TopicDef<T>& topic, IdentifiedSampleCallback on_sample,
-         GoneCallback on_gone = {})
-      : Reader(participant, topic, SampleCallback(), std::move(on_sample), std::move(on_gone)) {}
+         GoneCallback on_gone = {}, Deadline deadline = {})
+      : Reader(participant, topic, SampleCallback(), std::move(on_sample), std::move(on_gone), std::move(deadline)) {}
   ~Reader() {
     {
       std::lock_guard<std::mutex> lock(loop_mutex_);
@@ -69,22 +84,26 @@ class Reader {
 
  private:
   Reader(Participant& participant, const TopicDef<T>& topic, SampleCallback on_plain, IdentifiedSampleCallback on_identified,
-         GoneCallback on_gone)
+         GoneCallback on_gone, Deadline deadline)
       : participant_(participant),
         on_plain_sample_(std::move(on_plain)),
         on_identified_sample_(std::move(on_identified)),
         on_gone_(std::move(on_gone)),
+        on_deadline_missed_(std::move(deadline.on_missed)),
         topic_(topic.name),
-        events_(topic.name, [this] { wake(); }) {
+        events_(topic.name, [this] { wake(); }, [this] { nudge(); }) {
     eprosima::fastdds::dds::TypeSupport type(new typename TypeSupportFor<T>::type());
-    auto& dds_topic = participant.topic(topic.name, type);
     eprosima::fastdds::dds::DataReaderQos qos = participant.subscriber().get_default_datareader_qos();
     apply(topic.qos, qos, participant.options().lease);
     namespace status = eprosima::fastdds::dds;
-    reader_ = participant.subscriber().create_datareader(
-        &dds_topic, qos, &events_,
-        status::StatusMask::liveliness_changed() << status::StatusMask::subscription_matched()
-                                                 << status::StatusMask::requested_incompatible_qos());
+    status::StatusMask mask = status::StatusMask::liveliness_changed() << status::StatusMask::subscription_matched()
+                                                                       << status::StatusMask::requested_incompatible_qos();
+    if (on_deadline_missed_) {
+      request_deadline(topic.name, topic.qos, deadline.period, qos);  // throws before anything is created
+      mask << status::StatusMask::requested_deadline_missed();
+    }
+    auto& dds_topic = participant.topic(topic.name, type);
+    reader_ = participant.subscriber().create_datareader(&dds_topic, qos, &events_, mask);
     if (reader_ == nullptr) throw DdsError(std::string("cannot create a reader for topic ") + topic.name);
     std::lock_guard<std::mutex> lock(loop_mutex_);
     loop_ = std::make_unique<ReaderLoop>(*reader_, [this] { drain(); });
@@ -93,6 +112,24 @@ class Reader {
   void wake() {
     std::lock_guard<std::mutex> lock(loop_mutex_);
     if (loop_) loop_->wake();
+  }
+  void nudge() {
+    std::lock_guard<std::mutex> lock(loop_mutex_);
+    if (loop_) loop_->nudge();
+  }
+
+  void handle_deadline_misses() {
+    for (const HandleBytes& instance : events_.take_deadline_misses()) {
+      if (const auto last = last_of_.find(instance); last != last_of_.end()) {
+        on_deadline_missed_(last->second);
+        continue;
+      }
+      T key;  // not seen by this reader since its writers were lost: ask the middleware
+      eprosima::fastrtps::rtps::InstanceHandle_t handle;
+      for (std::size_t i = 0; i < instance.size(); ++i) handle.value[i] = instance[i];
+      if (reader_->get_key_value(&key, handle) == ReturnCode_t::RETCODE_OK) on_deadline_missed_(key);
+      else spdlog::debug("{}: an instance missed its deadline but its key is unknown", topic_);
+    }
   }
 
   // Lost writers: their instances may be gone. Back: they count again.
@@ -131,6 +168,7 @@ class Reader {
 
   void drain() {
     handle_writer_events();
+    if (on_deadline_missed_) handle_deadline_misses();
     T sample;
     eprosima::fastdds::dds::SampleInfo info;
     while (reader_->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
@@ -157,10 +195,8 @@ class Reader {
             dead_writers_.erase(dead);
           }
         }
-        if (on_gone_) {
-          writers_.wrote(instance, writer);
-          last_of_[instance] = sample;
-        }
+        if (on_gone_) writers_.wrote(instance, writer);
+        if (on_gone_ || on_deadline_missed_) last_of_[instance] = sample;
         if (on_plain_sample_) on_plain_sample_(sample);
         if (on_identified_sample_) {
           WriterPrefix participant{};
@@ -185,9 +221,10 @@ class Reader {
   SampleCallback on_plain_sample_;
   IdentifiedSampleCallback on_identified_sample_;
   GoneCallback on_gone_;
+  DeadlineCallback on_deadline_missed_;
   // Only touched on the loop's thread.
   InstanceWriters writers_;
-  std::map<HandleBytes, T> last_of_;  // instance -> its last sample (for on_gone_'s key)
+  std::map<HandleBytes, T> last_of_;  // instance -> its last sample (the key for on_gone_ and on_deadline_missed_)
   std::map<HandleBytes, int64_t> dead_writers_;  // lost and not back yet -> when lost (unix ns)
   std::set<HandleBytes> stale_reported_;          // lost writers whose dropped samples were logged
   std::string topic_;

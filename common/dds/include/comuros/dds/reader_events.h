@@ -26,7 +26,8 @@ namespace comuros::dds {
 
 class ReaderEvents : public eprosima::fastdds::dds::DataReaderListener {
  public:
-  ReaderEvents(std::string topic, std::function<void()> wake) : topic_(std::move(topic)), wake_(std::move(wake)) {}
+  ReaderEvents(std::string topic, std::function<void()> wake, std::function<void()> nudge = {})
+      : topic_(std::move(topic)), wake_(std::move(wake)), nudge_(std::move(nudge)) {}
 
   struct WriterEvent {
     HandleBytes writer;
@@ -35,6 +36,9 @@ class ReaderEvents : public eprosima::fastdds::dds::DataReaderListener {
   };
   // Events since the last call, oldest first.
   std::vector<WriterEvent> take_events();
+  // Instances that missed the requested deadline since the last call, oldest
+  // first. Fast DDS repeats a miss every period while an instance stays silent.
+  std::vector<HandleBytes> take_deadline_misses();
 
   void on_liveliness_changed(eprosima::fastdds::dds::DataReader* reader,
                              const eprosima::fastdds::dds::LivelinessChangedStatus& status) override;
@@ -42,6 +46,8 @@ class ReaderEvents : public eprosima::fastdds::dds::DataReaderListener {
                                const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override;
   void on_requested_incompatible_qos(eprosima::fastdds::dds::DataReader* reader,
                                      const eprosima::fastdds::dds::RequestedIncompatibleQosStatus& status) override;
+  void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader* reader,
+                                    const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& status) override;
 
  private:
   void push(const eprosima::fastrtps::rtps::InstanceHandle_t& writer, bool alive);
@@ -51,8 +57,10 @@ class ReaderEvents : public eprosima::fastdds::dds::DataReaderListener {
 
   std::string topic_;
   std::function<void()> wake_;
+  std::function<void()> nudge_;  // drain soon, without the writer-event window (deadline misses)
   std::mutex mutex_;
   std::vector<WriterEvent> events_;
+  std::vector<HandleBytes> deadline_misses_;
 };
 
 HandleBytes handle_bytes(const eprosima::fastrtps::rtps::InstanceHandle_t& handle);

@@ -31,12 +31,14 @@ class ReaderLoop {
   static constexpr std::chrono::milliseconds kSafetyDrain{10000};
 
   // `drain` is called on the loop's thread when data is available,
-  // when wake() was called, during the window after a wake(), and every kSafetyDrain when idle.
+  // when wake() or nudge() was called, during the window after a wake(), and every kSafetyDrain when idle.
   ReaderLoop(eprosima::fastdds::dds::DataReader& reader, std::function<void()> drain);
   ~ReaderLoop();  // stops and joins
   // A writer of this reader was matched, unmatched, lost or regained (any
   // thread): drain now, and keep draining for kWriterEventWindow.
   void wake() { wake_.set_trigger_value(true); }
+  // Drain now, once (no window): for events that are not about writers (deadline misses).
+  void nudge() { nudge_.set_trigger_value(true); }
   // Drains that found unread samples although no data-available trigger had
   // fired (in the window after a writer event: debug log; by the safety drain: warning).
   uint64_t untriggered_drains() const { return untriggered_drains_; }
@@ -51,6 +53,7 @@ class ReaderLoop {
   eprosima::fastdds::dds::WaitSet waitset_;
   eprosima::fastdds::dds::GuardCondition stop_;
   eprosima::fastdds::dds::GuardCondition wake_;
+  eprosima::fastdds::dds::GuardCondition nudge_;
   std::atomic<bool> stopping_{false};
   std::atomic<uint64_t> untriggered_drains_{0};
   std::thread thread_;

@@ -28,8 +28,12 @@ inline const TopicDef<TaskAssignment> kTaskAssignment{"comuros/task_assignment",
 inline const TopicDef<TaskStatus> kTaskStatus{"comuros/task_status", QosOptions::history(64)};
 
 // Robots and services. Who is gone: a Reader's gone callback, when the
-// writer's participant is dropped after its lease (COMUROS_LEASE_MS).
-inline const TopicDef<RobotState> kRobotState{"comuros/robot_state", QosOptions::state()};
+// writer's participant is dropped after its lease (COMUROS_LEASE_MS); who is
+// silent: a Reader's deadline. An agent writes its robot's state at least every
+// 2 s (each driver state, unchanged ones at most once a second; every
+// driver-state deadline while its driver is gone): it offers 3 s.
+inline constexpr std::chrono::milliseconds kRobotStateDeadline{3000};
+inline const TopicDef<RobotState> kRobotState{"comuros/robot_state", QosOptions::state().with_deadline(kRobotStateDeadline)};
 inline const TopicDef<ServiceStatus> kServiceStatus{"comuros/services", QosOptions::state()};
 
 // Events. Transient-local with a bounded history: a classifier (or task
@@ -47,7 +51,10 @@ inline const TopicDef<DriverGoal> kDriverGoal{"comuros/driver/goal", QosOptions:
 inline const TopicDef<DriverFeedback> kDriverFeedback{"comuros/driver/feedback", QosOptions::command(16)};
 inline const TopicDef<DriverResult> kDriverResult{"comuros/driver/result", QosOptions::command(64)};
 inline const TopicDef<DriverCancel> kDriverCancel{"comuros/driver/cancel", QosOptions::command(64)};
-inline const TopicDef<DriverState> kDriverState{"comuros/driver/state", QosOptions::state()};
+// A driver writes its state at least once a second and offers 2 s: a driver
+// outside this facade must offer a deadline of at most this (docs/dds.md).
+inline constexpr std::chrono::milliseconds kDriverStateDeadline{2000};
+inline const TopicDef<DriverState> kDriverState{"comuros/driver/state", QosOptions::state().with_deadline(kDriverStateDeadline)};
 inline const TopicDef<FormationState> kFormationState{"comuros/formation/state", QosOptions::state()};
 
 // World simulation.

@@ -22,6 +22,7 @@
 #include <comuros_idl/Task.h>
 #include <nlohmann/json.hpp>
 
+#include "comuros/recent_ids.h"
 #include "comuros/agent/command_run.h"
 #include "comuros/agent/prompt.h"
 #include "comuros/agent/runner.h"
@@ -54,6 +55,11 @@ class AgentCore {
   // From any thread (a DDS callback): cheap, never runs a program.
   void on_assignment(const TaskAssignment& assignment);
   void on_driver_state(const DriverState& state);
+  // The robot's driver is gone or silent (`why`): the robot is reported not
+  // available (mode "driver_gone") until the driver's next state. Called again
+  // every deadline period while it stays silent, each time re-sent, so the
+  // task manager hears of this robot although its driver is quiet.
+  void on_driver_gone(const std::string& why);
 
   // Cancels the running program, drops queued commands, joins the worker.
   void stop();
@@ -98,8 +104,8 @@ class AgentCore {
   std::condition_variable wake_;
   std::deque<std::shared_ptr<Command>> queue_;
   std::shared_ptr<Command> current_;
-  std::set<std::string> seen_;
-  std::deque<std::string> seen_order_;
+  // Assignment ids, each run once: the task manager re-sends until acknowledged.
+  RecentIds seen_{4096};
   bool stopping_ = false;
 
   std::mutex state_mutex_;
@@ -108,6 +114,7 @@ class AgentCore {
   std::string mode_ = "idle";
   std::string current_task_;
   bool offline_ = false;
+  bool driver_gone_ = false;
 
   std::thread worker_;  // last: started once everything above exists
 };

@@ -22,10 +22,14 @@ struct DdsAgentOptions {
   std::chrono::milliseconds driver_timeout{120000};   // one primitive
   std::chrono::milliseconds driver_discovery{5000};   // waiting for a driver to be matched
   std::chrono::milliseconds cancel_grace{10000};      // after a cancel, how long to wait for the driver's result
-  // A running primitive fails when the robot's DriverState has been gone or
-  // silent (driver_silence) for this long.
-  std::chrono::milliseconds driver_lost_grace{500};
-  // Drivers write their state at least once a second: silent this long = gone.
+  // A running primitive fails when the robot's driver has been gone (its
+  // DriverState lost liveliness or missed the deadline) for this long. 0: at
+  // once, so that a primitive is failed by the time the robot's state says
+  // "driver_gone" (the task manager fails and replans its step on that).
+  std::chrono::milliseconds driver_lost_grace{0};
+  // The deadline requested on the robot's DriverState (drivers write it at
+  // least once a second and offer topics::kDriverStateDeadline): silent this
+  // long = gone. At least kDriverStateDeadline (Reader refuses a shorter one).
   std::chrono::milliseconds driver_silence{2500};
 };
 
@@ -47,14 +51,14 @@ class DdsDriverPort : public DriverPort {
   ~DdsDriverPort() override;  // joins calls abandoned after a cancel
   PrimitiveResult execute(const DriverCall& call, const std::atomic<bool>& cancel) override;
   void cancel(const std::string& goal_id, const std::string& reason) override;
-  // The robot's DriverState: alive (a sample) or gone (liveliness lost, e.g. the driver was killed).
+  // The robot's DriverState: alive (a sample) or gone (no writer left, e.g.
+  // the driver was killed, or silent past the deadline).
   void on_driver_state(bool alive);
 
  private:
   std::string robot_;
-  bool driver_alive() const;
-  std::atomic<bool> driver_present_{true};  // until its DriverState says otherwise
-  std::atomic<int64_t> last_state_ns_{0};  // steady clock of its last DriverState; 0: none yet
+  bool driver_alive() const { return driver_present_.load(); }
+  std::atomic<bool> driver_present_{true};  // until its DriverState says otherwise (no state yet says nothing)
   DdsAgentOptions options_;
   dds::Requester<DriverGoal, DriverResult> requester_;
   dds::Writer<DriverCancel> cancel_writer_;

@@ -35,6 +35,7 @@
 #include <comuros_idl/Robot.h>
 #include <comuros_idl/Task.h>
 
+#include "comuros/recent_ids.h"
 #include "comuros/expected.h"
 #include "comuros/scenario/scenario.h"
 #include "comuros/task_manager/belief.h"
@@ -83,7 +84,9 @@ struct BrainOptions {
   std::size_t live_finished_goals = 10;
   // Chat messages kept in memory for the chat interface's pages (the oldest go
   // first; the journal keeps them all). The planner's history is `history`.
-  std::size_t chat_kept = 2000;
+  std::size_t chat_kept = 1000;
+  // Input ids remembered for dropping repeats (the oldest are forgotten).
+  std::size_t remembered_inputs = 4096;
   // A robot's state and its task status arrive on different topics, so a step's
   // COMPLETED can overtake the state that shows its effect (the pose after the
   // move). Planning waits until every robot that just finished a step has sent
@@ -196,16 +199,19 @@ class Brain {
   void dispatch();  // dispatch_ready, ask the humans, publish the plan
   void send(const Step& step, const std::string& robot);
   void robot_lost(const std::string& robot, const std::string& why);
-  void robot_back(const std::string& robot);  // a lost robot reports again: replan failed goals
+  // A lost robot reports again: replan failed goals, and take back from the humans the work
+  // handed to them while it was away (if they have not reported it done).
+  void robot_back(const std::string& robot);
   bool waited_for(const std::string& robot) const;  // a goal waits for this robot (waiting_for_robots_)
   // Unfinished goals a plan leaves (the planning context marks them "given_up"): infeasible when
   // commanded and waiting for no robot, or failed max_failure_replans times; not those in `retried`.
   std::set<std::string> given_up_goals(const std::set<std::string>& retried) const;
-  // After a plan: its infeasible goals without steps, found while robots were away,
-  // wait for them (replanned by robot_back); the chat says so.
+  // After a plan made while robots were away: its infeasible goals without steps, and the goals
+  // it gave human steps (`added`: the plan's steps), wait for them (robot_back); the chat says so.
   void note_goals_waiting_for_robots(const ProposedPlan& plan, const std::set<std::string>& goals_before,
-                                     const std::string& trigger);
+                                     const std::vector<std::string>& added, const std::string& trigger);
   void finish(const std::string& input_id);
+  void accepted(const std::string& input_id);  // a command, event or trigger record: seen, not handled yet
 
   void publish_plan(const std::string& message);
   void make_durable();  // before every effect others see: the journal's records so far on disk
@@ -226,12 +232,15 @@ class Brain {
   Planner planner_;
   std::string mission_id_;
   std::string last_trigger_;
-  std::set<std::string> seen_inputs_;   // command, event and trigger ids
-  std::set<std::string> handled_;       // inputs fully handled
+  // Command, event and trigger ids accepted: the most recent ones, for dropping repeats (DDS
+  // re-delivers at most a history of 256 commands or 64 events per writer).
+  RecentIds seen_inputs_;
+  // Accepted inputs not fully handled yet (a restart handles them; all others are done).
+  std::set<std::string> unhandled_;
   std::map<std::string, int> failure_replans_;  // goal -> automatic replans after failures
   std::set<std::string> lost_;          // robots currently lost (also those that had nothing to do)
-  // goal -> robots away when it was found infeasible. Journaled (GoalsWaiting records, erased on
-  // replaying robot_back triggers) so that a restarted task manager still replans them.
+  // goal -> robots away when it was found infeasible or given to a human. Journaled (GoalsWaiting
+  // records, erased on replaying robot_back triggers) so that a restarted task manager still replans them.
   std::map<std::string, std::set<std::string>> waiting_for_robots_;
   std::vector<journal::Record> pending_;  // accepted inputs held until the robots have reported
   std::chrono::steady_clock::time_point discovery_deadline_;

@@ -91,6 +91,15 @@ class Mission {
   bool on_status(const std::string& step_id, const std::string& robot, TaskState state, const std::string& detail);
   // A human reports a human step done.
   bool on_human_done(const std::string& step_id);
+  // The goal's open human steps (dispatched, not reported done) and nothing
+  // else open: what is left of it is a person's to do.
+  std::vector<std::string> open_human_steps(const std::string& goal_id) const;
+  bool only_humans_work_on(const std::string& goal_id) const;
+  // Its open human steps are no longer needed (a robot takes the work back):
+  // ended with `detail`, as FAILED, so that the goal is left without work
+  // (not COMPLETED by the steps it finished before) and the next plan replaces
+  // them as it replaces failed steps. Returns their ids.
+  std::vector<std::string> release_human_steps(const std::string& goal_id, const std::string& detail);
 
   bool robot_busy(const std::string& robot) const;
   // Steps not finished (pending or running) that name this robot.

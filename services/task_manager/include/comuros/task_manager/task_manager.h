@@ -30,9 +30,10 @@ namespace comuros::task_manager {
 struct TaskManagerOptions {
   BrainOptions brain;
   std::chrono::milliseconds agent_discovery{5000};  // wait for agents before re-sending recovered work
-  // Agents pass their robot's state on at least once a second; a robot silent
-  // this long is lost (as if its instance had lost liveliness: a killed
-  // process's instances do not reliably end on this DDS stack).
+  // The deadline requested on comuros/robot_state: agents write their robot's
+  // state at least every 2 s (and offer topics::kRobotStateDeadline); a robot
+  // silent this long is lost (as if its instance had lost liveliness: a killed
+  // process's instances do not reliably end on this DDS stack). 0: never.
   std::chrono::milliseconds robot_silence{4000};
 };
 
@@ -53,7 +54,6 @@ class TaskManager final : private BrainPorts {
   void enqueue(Input input);
   // False (and a warning, once per robot) when the writer is not robot's agent.
   bool speaks_for(const GuidPrefixBytes& writer, const std::string& robot, const char* topic);
-  void check_silent_robots();  // brain thread
   void run();
   void serve_chat_history(const ChatHistoryRequest& request, std::function<void(ChatHistoryReply)> reply) const;
 
@@ -76,8 +76,6 @@ class TaskManager final : private BrainPorts {
   std::condition_variable queue_ready_;
   std::deque<Input> queue_;
   bool stopping_ = false;
-  std::map<std::string, std::chrono::steady_clock::time_point> last_robot_state_;  // under queue_mutex_
-  std::set<std::string> silent_robots_;                                           // brain thread
   std::thread thread_;
   dds::Participant& participant_;
   // Made by the brain thread once the journal is replayed, so no client gets a partial history.
@@ -87,7 +85,8 @@ class TaskManager final : private BrainPorts {
   std::unique_ptr<dds::Reader<ChatMessage>> chat_reader_;
   std::set<std::string> impostor_warned_;  // guarded by queue_mutex_
   RobotIdentities identities_;  // who may speak for which robot (security on)
-  std::set<std::string> gone_robots_;  // robot_reader_'s thread only: for the "back" log line
+  // robot_reader_'s thread only: gone or silent, not heard of since (told once, and "back" once).
+  std::set<std::string> gone_robots_;
   std::unique_ptr<dds::Reader<RobotState>> robot_reader_;
   std::unique_ptr<dds::Reader<TaskStatus>> status_reader_;
   std::unique_ptr<dds::Reader<ClassifiedEvent>> event_reader_;
