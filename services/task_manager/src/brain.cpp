@@ -534,6 +534,10 @@ void Brain::on_status(const TaskStatus& status) {
     return;
   }
   if (!mission_.accepts_status(status.task_id(), status.robot(), status.state())) return;
+  // A team step fails with its first failing member; the others' failures that follow (the
+  // team broken up) are the same failure, not one replan (and one of max_failure_replans) each.
+  const Step* before = mission_.step(status.task_id());
+  const bool already_failed = before != nullptr && is_terminal(before->state);
   if (!record(status_record(status.task_id(), status.robot(), status.state(), status.detail()))) return;
   watchdog_.on_status(status.task_id());
   if (is_terminal(status.state()) && status.stamp() > 0 && options_.fresh_state_wait.count() > 0) {
@@ -543,7 +547,10 @@ void Brain::on_status(const TaskStatus& status) {
     }
   }
   const Step* step = mission_.step(status.task_id());
-  if (status.state() == TASK_FAILED && step != nullptr) {
+  if (status.state() == TASK_FAILED && step != nullptr && already_failed) {
+    spdlog::info("{} failed {} too (the step had ended: {})", status.robot(), step->id, to_string(step->state));
+  } else if (status.state() == TASK_FAILED && step != nullptr) {
+    stop_team_members(*step, status.robot() + " failed");
     const std::string what = "step " + step->id + " (" + status.robot() + ": " + step->task + ") failed: " + status.detail();
     const std::string goal = step->goal;
     if (failure_replans_[goal] < options_.max_failure_replans) {
@@ -657,6 +664,7 @@ void Brain::robot_lost(const std::string& robot, const std::string& why) {
     const Step* step = mission_.step(id);
     if (step->dispatched && mission_.accepts_status(id, robot, TASK_FAILED)) {
       if (!record(status_record(id, robot, TASK_FAILED, "robot " + robot + " " + why))) return;
+      stop_team_members(*mission_.step(id), robot + " is lost");
     }
   }
   journal::Record trigger;
@@ -806,6 +814,25 @@ void Brain::send(const Step& step, const std::string& robot) {
   last_sent_[step.id + "/" + robot] = std::chrono::steady_clock::now();
   make_durable();
   ports_.assign(assignment);
+}
+
+void Brain::stop_team_members(const Step& step, const std::string& why) {
+  if (replaying_ || step.member_states.size() < 2) return;
+  for (const auto& [robot, state] : step.member_states) {
+    if (is_terminal(state) || lost_.count(robot) > 0) continue;
+    TaskAssignment stop;
+    stop.robot(robot);
+    stop.assignment_id(assignment_id(mission_id_, step.id + "/stop/" + robot));
+    stop.kind(STEP_STOP);
+    stop.task_id(step.id + "/stop");
+    stop.plan_id("mission");
+    stop.team_id(step.team_id);
+    stop.text("stop: " + why);
+    stop.stamp(wall_now_s());
+    spdlog::info("stopping {} in {} ({})", robot, step.id, why);
+    make_durable();
+    ports_.assign(stop);
+  }
 }
 
 void Brain::publish_plan(const std::string& message) {

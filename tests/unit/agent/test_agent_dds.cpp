@@ -44,6 +44,14 @@ class StatusLog {
   std::vector<TaskStatus> seen_;
 };
 
+AgentConfig waffle() {
+  AgentConfig config;
+  config.robot.name = "waffle";
+  config.robot.type = "diff_drive_arm";
+  config.robot.primitives = testing::arm_primitives();
+  return config;
+}
+
 TEST(AgentOverDds, RunsAnAssignmentAndHonoursAStop) {
   const auto isolation = comuros::testing::make_isolation();
   dds::Participant world(comuros::testing::participant_options(isolation, "world"));
@@ -118,11 +126,7 @@ TEST(AgentOverDds, RunsAnAssignmentAndHonoursAStop) {
   dds::Writer<DriverState> driver_states(world, topics::kDriverState);
 
   dds::Participant agent_side(comuros::testing::participant_options(isolation, "agent"));
-  AgentConfig config;
-  config.robot.name = "waffle";
-  config.robot.type = "diff_drive_arm";
-  config.robot.primitives = testing::arm_primitives();
-  DdsAgent agent(agent_side, std::move(config));
+  DdsAgent agent(agent_side, waffle());
 
   ASSERT_TRUE(assignments.wait_for_readers(1, 10s));
   DriverState state;
@@ -228,13 +232,9 @@ TEST(AgentOverDds, ASilentDriverIsReportedAndItsReturnToo) {
   dds::Writer<DriverState> driver_states(world, topics::kDriverState);
 
   dds::Participant agent_side(comuros::testing::participant_options(isolation, "agent"));
-  AgentConfig config;
-  config.robot.name = "waffle";
-  config.robot.type = "diff_drive_arm";
-  config.robot.primitives = testing::arm_primitives();
   DdsAgentOptions options;
   options.driver_silence = topics::kDriverStateDeadline;  // the shortest the topic allows
-  DdsAgent agent(agent_side, std::move(config), options);
+  DdsAgent agent(agent_side, waffle(), options);
 
   ASSERT_TRUE(driver_states.wait_for_readers(1, 10s));
   DriverState state;

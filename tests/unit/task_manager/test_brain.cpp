@@ -55,6 +55,34 @@ TEST_F(Fixture, CoordinatedStepGoesToEveryMemberWithOneTeamId) {
   EXPECT_EQ(brain->mission().step("t1")->state, TASK_COMPLETED);
 }
 
+// One member's failure fails the team step; the members still running it are stopped
+// (not left running a broken team's motion ahead of the replan's steps), and their own
+// failures that follow are the same failure: one replan, counted once.
+TEST_F(Fixture, ATeamStepFailedByOneMemberStopsTheOthersAndIsReplannedOnce) {
+  BrainOptions options;
+  options.failure_settle = std::chrono::milliseconds(0);
+  start(options);
+  ports.replies.push_back(plan_json("new1", "coordinated",
+                                    {step_json("s1", "task", {"waffle", "burger", "robot_dog"}, "push the box together", {}, "new1")}));
+  say("c1", "push the box together");
+  for (const char* robot : {"waffle", "burger", "robot_dog"}) status("t1", robot, TASK_IN_PROGRESS);
+  ports.replies.push_back(plan_json("g1", "coordinated",
+                                    {step_json("s1", "task", {"waffle", "burger", "robot_dog"}, "push the box together", {}, "g1")}));
+  status("t1", "burger", TASK_FAILED, "the box slipped");
+  ASSERT_EQ(ports.requests.size(), 2u) << ports.chat_dump();
+  for (const char* robot : {"waffle", "robot_dog"}) {
+    const auto sent = ports.assigned(robot);
+    ASSERT_EQ(sent.size(), 3u) << robot << "\n" << ports.chat_dump();
+    EXPECT_EQ(sent[1], "t1/stop:stop: burger failed") << robot;  // before the replanned step
+    EXPECT_EQ(sent[2], "t2:push the box together") << robot;
+  }
+  EXPECT_EQ(ports.assigned("burger").back(), "t2:push the box together");
+  status("t1", "waffle", TASK_FAILED, "the team broke up");
+  status("t1", "robot_dog", TASK_INTERRUPTED, "stopped by task manager");
+  EXPECT_EQ(ports.requests.size(), 2u) << "one failure, one replan\n" << ports.chat_dump();
+  EXPECT_FALSE(ports.said("t1 (waffle: push the box together) failed")) << ports.chat_dump();
+}
+
 TEST_F(Fixture, HumanStepWaitsInTheChatForHumanDone) {
   ports.replies.push_back(plan_json("new1", "sequential",
                                     {step_json("s1", "human", {"human"}, "put the ball in the box", {}, "new1"),

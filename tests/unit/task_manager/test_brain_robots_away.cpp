@@ -177,6 +177,21 @@ TEST_F(Fixture, ACommandThatHoldsAlreadyIsCompletedAtOnce) {
   EXPECT_TRUE(ports.assignments.empty());
 }
 
+// robot_dog's carry runs; its driver goes (the agent reports "driver_gone"); the
+// replan without the dog gives the carry to a human (t2). Returns the dog's state.
+RobotState dogs_carry_goes_to_a_human(Fixture& f) {
+  f.ports.replies.push_back(plan_json("new1", "independent",
+                                      {step_json("s1", "task", {"robot_dog"}, "carry green_object to (4,0)", {}, "new1")}));
+  f.say("c1", "robot_dog carry the green object to (4, 0)");
+  f.status("t1", "robot_dog", TASK_IN_PROGRESS);
+  f.ports.replies.push_back(plan_json("g1", "independent",
+                                      {step_json("s1", "human", {"human"}, "carry green_object to (4,0)", {}, "g1")}));
+  RobotState gone = unavailable("robot_dog");
+  gone.mode("driver_gone");
+  f.brain->on_robot_state(gone);
+  return gone;
+}
+
 // A robot lost mid-step (its agent said "driver_gone" before its step failed): the
 // replan without it gives the work to a human. The robot is back before the human
 // reports done: the work goes back to the robots, and the human is told it is no
@@ -184,15 +199,7 @@ TEST_F(Fixture, ACommandThatHoldsAlreadyIsCompletedAtOnce) {
 // mission then waited for a person for ever).
 TEST_F(Fixture, WorkHandedToAHumanWhileItsRobotWasAwayGoesBackToTheRobotsWhenItReturns) {
   const BrainOptions options;
-  ports.replies.push_back(plan_json("new1", "independent",
-                                    {step_json("s1", "task", {"robot_dog"}, "carry green_object to (4,0)", {}, "new1")}));
-  say("c1", "robot_dog carry the green object to (4, 0)");
-  status("t1", "robot_dog", TASK_IN_PROGRESS);
-  ports.replies.push_back(plan_json("g1", "independent",
-                                    {step_json("s1", "human", {"human"}, "carry green_object to (4,0)", {}, "g1")}));
-  RobotState gone = unavailable("robot_dog");
-  gone.mode("driver_gone");
-  brain->on_robot_state(gone);
+  const RobotState gone = dogs_carry_goes_to_a_human(*this);
   ASSERT_EQ(ports.requests.size(), 2u) << ports.chat_dump();
   EXPECT_TRUE(ports.said("Human help needed (t2)")) << ports.chat_dump();
   EXPECT_TRUE(ports.said("Goal(s) g1 went to a human while robot_dog is away")) << ports.chat_dump();
@@ -233,13 +240,7 @@ TEST_F(Fixture, WorkHandedToAHumanWhileItsRobotWasAwayGoesBackToTheRobotsWhenItR
 
 // Done by the human before the robot is back: nothing is taken back.
 TEST_F(Fixture, WorkAHumanReportedDoneIsNotTakenBackWhenTheRobotReturns) {
-  ports.replies.push_back(plan_json("new1", "independent",
-                                    {step_json("s1", "task", {"robot_dog"}, "carry green_object to (4,0)", {}, "new1")}));
-  say("c1", "robot_dog carry the green object to (4, 0)");
-  status("t1", "robot_dog", TASK_IN_PROGRESS);
-  ports.replies.push_back(plan_json("g1", "independent",
-                                    {step_json("s1", "human", {"human"}, "carry green_object to (4,0)", {}, "g1")}));
-  brain->on_robot_state(unavailable("robot_dog"));
+  dogs_carry_goes_to_a_human(*this);
   UserCommand done;
   done.id("c2");
   done.kind(COMMAND_HUMAN_DONE);

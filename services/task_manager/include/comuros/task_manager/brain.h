@@ -198,6 +198,10 @@ class Brain {
   void call_humans(const std::vector<std::string>& step_ids);
   void dispatch();  // dispatch_ready, ask the humans, publish the plan
   void send(const Step& step, const std::string& robot);
+  // A team step failed: its members still running it are stopped (not journaled: an effect,
+  // like a send), so that they do not run a broken team's motion ahead of the replan's steps
+  // in their queues (found by the crash test of a formation follower's driver).
+  void stop_team_members(const Step& step, const std::string& why);
   void robot_lost(const std::string& robot, const std::string& why);
   // A lost robot reports again: replan failed goals, and take back from the humans the work
   // handed to them while it was away (if they have not reported it done).
