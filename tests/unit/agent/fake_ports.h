@@ -156,4 +156,13 @@ inline std::vector<Primitive> arm_primitives() {
   };
 }
 
+// waffle, a diff-drive robot with an arm: the robot of most agent tests.
+inline AgentConfig waffle_config() {
+  AgentConfig config;
+  config.robot.name = "waffle";
+  config.robot.type = "diff_drive_arm";
+  config.robot.primitives = arm_primitives();
+  return config;
+}
+
 }  // namespace comuros::agent::testing

@@ -11,12 +11,14 @@ namespace {
 using namespace std::chrono_literals;
 using comuros::testing::eventually;
 
-AgentConfig config() {
-  AgentConfig config;
-  config.robot.name = "waffle";
-  config.robot.type = "diff_drive_arm";
-  config.robot.primitives = testing::arm_primitives();
-  return config;
+AgentConfig config() { return testing::waffle_config(); }
+
+DriverState waffle_at(double x, double battery = 0.5) {
+  DriverState state;
+  state.robot("waffle");
+  state.pose().x(x);
+  state.battery(battery);
+  return state;
 }
 
 TaskAssignment assignment(const std::string& id, StepKind kind, const std::string& task_id, const std::string& text,
@@ -142,10 +144,7 @@ TEST(AgentCore, DriverStatesWithOutOfRangeValuesAreDropped) {
   testing::FakeDriverPort driver;
   testing::RecordingOutputs outputs;
   AgentCore agent(config(), llm, driver, outputs);
-  DriverState good;
-  good.robot("waffle");
-  good.pose().x(1.0);
-  good.battery(0.5);
+  DriverState good = waffle_at(1.0);
   agent.on_driver_state(good);
   std::vector<DriverState> bad(6, good);
   bad[0].pose().x(std::numeric_limits<double>::quiet_NaN());
@@ -170,10 +169,7 @@ TEST(AgentCore, AGoneDriverMakesTheRobotUnavailableUntilItsNextState) {
   testing::FakeDriverPort driver;
   testing::RecordingOutputs outputs;
   AgentCore agent(config(), llm, driver, outputs);
-  DriverState state;
-  state.robot("waffle");
-  state.pose().x(1.0);
-  state.battery(0.5);
+  const DriverState state = waffle_at(1.0);
   agent.on_driver_gone("its driver is silent");  // no driver state yet: nothing to report from
   EXPECT_TRUE(outputs.states_copy().empty());
   agent.on_driver_state(state);

@@ -44,14 +44,6 @@ class StatusLog {
   std::vector<TaskStatus> seen_;
 };
 
-AgentConfig waffle() {
-  AgentConfig config;
-  config.robot.name = "waffle";
-  config.robot.type = "diff_drive_arm";
-  config.robot.primitives = testing::arm_primitives();
-  return config;
-}
-
 TEST(AgentOverDds, RunsAnAssignmentAndHonoursAStop) {
   const auto isolation = comuros::testing::make_isolation();
   dds::Participant world(comuros::testing::participant_options(isolation, "world"));
@@ -126,7 +118,7 @@ TEST(AgentOverDds, RunsAnAssignmentAndHonoursAStop) {
   dds::Writer<DriverState> driver_states(world, topics::kDriverState);
 
   dds::Participant agent_side(comuros::testing::participant_options(isolation, "agent"));
-  DdsAgent agent(agent_side, waffle());
+  DdsAgent agent(agent_side, testing::waffle_config());
 
   ASSERT_TRUE(assignments.wait_for_readers(1, 10s));
   DriverState state;
@@ -234,7 +226,7 @@ TEST(AgentOverDds, ASilentDriverIsReportedAndItsReturnToo) {
   dds::Participant agent_side(comuros::testing::participant_options(isolation, "agent"));
   DdsAgentOptions options;
   options.driver_silence = topics::kDriverStateDeadline;  // the shortest the topic allows
-  DdsAgent agent(agent_side, waffle(), options);
+  DdsAgent agent(agent_side, testing::waffle_config(), options);
 
   ASSERT_TRUE(driver_states.wait_for_readers(1, 10s));
   DriverState state;
