@@ -127,7 +127,6 @@ PrimitiveResult DdsDriverPort::execute(const DriverCall& call, const std::atomic
   });
   std::unique_lock<std::mutex> lock(pending->mutex);
   std::optional<std::chrono::steady_clock::time_point> cancelled_at;
-  std::optional<std::chrono::steady_clock::time_point> unmatched_since;
   bool driver_lost = false;
   while (!pending->reply) {
     pending->done.wait_for(lock, std::chrono::milliseconds(20));
@@ -142,19 +141,15 @@ PrimitiveResult DdsDriverPort::execute(const DriverCall& call, const std::atomic
     }
     if (cancel.load() && !cancelled_at) cancelled_at = now;
     if (cancelled_at && now - *cancelled_at > options_.cancel_grace) break;
-    // A killed driver's DriverState loses liveliness (every robot's driver
-    // shares the goal topic, so the topic's matches cannot tell). Its goal has
-    // died with it: fail the primitive now instead of waiting for the driver
+    // A killed driver's DriverState loses liveliness or misses its deadline
+    // (every robot's driver shares the goal topic, so the topic's matches
+    // cannot tell). Its goal has died with it: fail the primitive now, as the
+    // robot's state says "driver_gone", instead of waiting for the driver
     // timeout, and never re-send it to a restarted driver (which would run it
     // again behind the task manager's back).
-    if (driver_alive()) {
-      unmatched_since.reset();
-    } else {
-      if (!unmatched_since) unmatched_since = now;
-      if (now - *unmatched_since >= options_.driver_lost_grace) {
-        driver_lost = true;
-        break;
-      }
+    if (!driver_alive()) {
+      driver_lost = true;
+      break;
     }
   }
   if (!pending->reply) {

@@ -22,14 +22,10 @@ struct DdsAgentOptions {
   std::chrono::milliseconds driver_timeout{120000};   // one primitive
   std::chrono::milliseconds driver_discovery{5000};   // waiting for a driver to be matched
   std::chrono::milliseconds cancel_grace{10000};      // after a cancel, how long to wait for the driver's result
-  // A running primitive fails when the robot's driver has been gone (its
-  // DriverState lost liveliness or missed the deadline) for this long. 0: at
-  // once, so that a primitive is failed by the time the robot's state says
-  // "driver_gone" (the task manager fails and replans its step on that).
-  std::chrono::milliseconds driver_lost_grace{0};
   // The deadline requested on the robot's DriverState (drivers write it at
   // least once a second and offer topics::kDriverStateDeadline): silent this
-  // long = gone. At least kDriverStateDeadline (Reader refuses a shorter one).
+  // long = gone: a running primitive fails at once, as the robot's state then
+  // says "driver_gone". At least kDriverStateDeadline (Reader refuses a shorter one).
   std::chrono::milliseconds driver_silence{2500};
 };
 
