@@ -181,21 +181,24 @@ make_identity chat "chat user_command event/raw chat/history/request services" \
   "chat chat/history/reply plan robot_state world/state services"
 # The CLI (comuros demo/say/event/up and the tests' observers) watches everything it reports.
 make_identity cli "chat user_command event/raw chat/history/request services" \
-  "chat chat/history/reply plan robot_state task_status task_assignment event/classified driver/goal driver/result driver/cancel driver/state world/state services"
+  "chat chat/history/reply plan robot_state task_status task_assignment event/classified driver/*/goal driver/*/result driver/*/cancel driver/*/state world/state services"
 while read -r robot; do
   [[ -n "$robot" ]] || continue
-  # Topic permissions cannot say which robot a sample is about: the task
-  # manager accepts robot_state and task_status for robot R only from the
-  # identity agent.R (docs/security.md, "One robot cannot speak for another").
+  # The driver topics are the robot's own (comuros/driver/R/...): agent.R and
+  # driver.R may use R's only. On shared topics permissions cannot say which
+  # robot a sample is about: the task manager accepts robot_state and
+  # task_status for robot R only from the identity agent.R (docs/security.md,
+  # "One robot cannot speak for another").
+  d="driver/$robot"
   make_identity "agent.$robot" \
-    "robot_state task_status driver/goal driver/cancel chat llm/request services" \
-    "task_assignment driver/feedback driver/result driver/state llm/reply services"
+    "robot_state task_status $d/goal $d/cancel $d/agent chat llm/request services" \
+    "task_assignment $d/feedback $d/result $d/state llm/reply services"
   # A driver also plays its part in a formation (formation/state), asks the
-  # gateway's vision route (llm/request) and watches its agent's robot_state
-  # (it stops its goal when the agent has gone silent).
+  # gateway's vision route (llm/request) and watches its agent ($d/agent: it
+  # stops its goal when the agent has gone silent).
   make_identity "driver.$robot" \
-    "driver/feedback driver/result driver/state event/raw world/command formation/state llm/request services" \
-    "driver/goal driver/cancel world/state world/reply formation/state robot_state llm/reply services"
+    "$d/feedback $d/result $d/state event/raw world/command formation/state llm/request services" \
+    "$d/goal $d/cancel $d/agent world/state world/reply formation/state llm/reply services"
 done <<< "$robots"
 
 echo "$out: identities for task-manager llm-gateway event-classifier world-sim chat cli and agent/driver of:" $robots

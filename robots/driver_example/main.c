@@ -9,7 +9,9 @@
  *   go_to(target: point {x, y})  -> moves there at --speed m/s (wall clock)
  *
  * Contract, as implemented below:
- *   - goals for other robots are ignored; a goal past its header deadline is dropped;
+ *   - every topic is the robot's own: comuros/driver/<robot>/goal, /result, /feedback,
+ *     /cancel and /state (a goal naming another robot is DRIVER_REJECTED); a goal past
+ *     its header deadline is dropped;
  *   - every goal id gets exactly one result; a repeated id gets the same result again;
  *   - one goal at a time: another goal while busy is DRIVER_REJECTED "busy with goal <id>";
  *   - unknown primitives and wrong arguments are DRIVER_REJECTED naming the signature;
@@ -149,8 +151,13 @@ static void send_feedback(robot_driver *d, double progress, const char *detail) 
 
 static void on_goal(robot_driver *d, const comuros_DriverGoal *goal) {
   char message[TEXT_SIZE];
-  if (strcmp(goal->robot, d->robot) != 0) return; /* another robot's driver answers */
   if (goal->header.deadline_unix_s > 0.0 && wall_now_s() > goal->header.deadline_unix_s) return; /* caller gave up */
+  if (strcmp(goal->robot, d->robot) != 0) { /* misaddressed: this topic is this robot's */
+    snprintf(message, sizeof message, "a goal for robot '%.80s' on comuros/driver/%.80s/goal: not run", goal->robot,
+             d->robot);
+    send_result(d, &goal->header, goal->goal_id, comuros_DRIVER_REJECTED, message, 0);
+    return;
+  }
   if (goal->goal_id[0] == '\0') {
     send_result(d, &goal->header, "", comuros_DRIVER_REJECTED, "goal_id is empty: every goal needs a unique id", 0);
     return;
@@ -301,6 +308,31 @@ static int parse_double(const char *text, double *out) {
   return 1;
 }
 
+/* The robot's own driver topic: comuros/driver/<robot>/<leaf>. */
+static dds_entity_t driver_topic(dds_entity_t participant, const dds_topic_descriptor_t *descriptor, const char *robot,
+                                 const char *leaf) {
+  char name[256];
+  snprintf(name, sizeof name, "comuros/driver/%s/%s", robot, leaf);
+  dds_entity_t topic = dds_create_topic(participant, descriptor, name, NULL, NULL);
+  if (topic < 0) {
+    fprintf(stderr, "comuros-driver-example: cannot create topic %s: %s\n", name, dds_strretcode(topic));
+    exit(1);
+  }
+  return topic;
+}
+
+/* Letters, digits, '_' and '-', at most 100 of them: what a topic name can carry everywhere. */
+static int robot_name_ok(const char *robot) {
+  size_t length = strlen(robot);
+  if (length == 0 || length > 100) return 0;
+  for (size_t i = 0; i < length; ++i) {
+    const char c = robot[i];
+    if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-'))
+      return 0;
+  }
+  return 1;
+}
+
 static const char *kUsage = "usage: comuros-driver-example --robot NAME [--x X] [--y Y] [--speed MPS]";
 
 int main(int argc, char **argv) {
@@ -337,6 +369,13 @@ int main(int argc, char **argv) {
     fprintf(stderr, "comuros-driver-example: --robot is required\n%s\n", kUsage);
     return 2;
   }
+  if (!robot_name_ok(d.robot)) {
+    fprintf(stderr,
+            "comuros-driver-example: --robot '%s' cannot name its topics (comuros/driver/<robot>/...): use letters, "
+            "digits, '_' and '-' only\n",
+            d.robot);
+    return 2;
+  }
   double domain_value = 0.0;
   const char *domain_text = getenv("COMUROS_DOMAIN");
   if (domain_text != NULL && domain_text[0] != '\0' &&
@@ -362,16 +401,11 @@ int main(int argc, char **argv) {
   dds_qos_t *command = topic_qos(0, 64);
   dds_qos_t *feedback = topic_qos(0, 16);
   dds_qos_t *state = topic_qos(1, 1);
-  const dds_entity_t goal_topic =
-      checked(dds_create_topic(participant, &comuros_DriverGoal_desc, "comuros/driver/goal", NULL, NULL), "goal topic");
-  const dds_entity_t result_topic = checked(
-      dds_create_topic(participant, &comuros_DriverResult_desc, "comuros/driver/result", NULL, NULL), "result topic");
-  const dds_entity_t feedback_topic = checked(
-      dds_create_topic(participant, &comuros_DriverFeedback_desc, "comuros/driver/feedback", NULL, NULL), "feedback topic");
-  const dds_entity_t cancel_topic = checked(
-      dds_create_topic(participant, &comuros_DriverCancel_desc, "comuros/driver/cancel", NULL, NULL), "cancel topic");
-  const dds_entity_t state_topic = checked(
-      dds_create_topic(participant, &comuros_DriverState_desc, "comuros/driver/state", NULL, NULL), "state topic");
+  const dds_entity_t goal_topic = driver_topic(participant, &comuros_DriverGoal_desc, d.robot, "goal");
+  const dds_entity_t result_topic = driver_topic(participant, &comuros_DriverResult_desc, d.robot, "result");
+  const dds_entity_t feedback_topic = driver_topic(participant, &comuros_DriverFeedback_desc, d.robot, "feedback");
+  const dds_entity_t cancel_topic = driver_topic(participant, &comuros_DriverCancel_desc, d.robot, "cancel");
+  const dds_entity_t state_topic = driver_topic(participant, &comuros_DriverState_desc, d.robot, "state");
   const dds_entity_t goal_reader = checked(dds_create_reader(subscriber, goal_topic, command, NULL), "goal reader");
   const dds_entity_t cancel_reader = checked(dds_create_reader(subscriber, cancel_topic, command, NULL), "cancel reader");
   d.result_writer = checked(dds_create_writer(publisher, result_topic, command, NULL), "result writer");

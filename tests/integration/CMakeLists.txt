@@ -1,6 +1,6 @@
 # Whole-system tests: real executables as separate processes over DDS.
 add_executable(test_mission test_hardware_experiment.cpp)
-target_link_libraries(test_mission PRIVATE comuros_testing comuros_process GTest::gtest_main)
+target_link_libraries(test_mission PRIVATE comuros_testing comuros_process comuros_scenario GTest::gtest_main)
 target_compile_definitions(test_mission PRIVATE COMUROS_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
                                                 COMUROS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 comuros_target_defaults(test_mission)
@@ -20,7 +20,7 @@ comuros_target_defaults(test_task_manager_restart)
 gtest_discover_tests(test_task_manager_restart DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 240 LABELS integration)
 # The paper's scenarios and their variants through `comuros demo`.
 add_executable(test_scenarios test_scenarios.cpp)
-target_link_libraries(test_scenarios PRIVATE comuros_testing comuros_process GTest::gtest_main)
+target_link_libraries(test_scenarios PRIVATE comuros_testing comuros_process comuros_scenario GTest::gtest_main)
 target_compile_definitions(test_scenarios PRIVATE COMUROS_BIN_DIR="${CMAKE_BINARY_DIR}/bin" COMUROS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 comuros_target_defaults(test_scenarios)
 gtest_discover_tests(test_scenarios DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 240 LABELS integration)
@@ -39,7 +39,7 @@ gtest_discover_tests(test_multihost DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 150 
                      SKIP_REGULAR_EXPRESSION "SKIPPED:")
 # The disaster-relief simulation and its re-prioritisation variant through `comuros demo`.
 add_executable(test_disaster_relief test_disaster_relief.cpp)
-target_link_libraries(test_disaster_relief PRIVATE comuros_testing comuros_process GTest::gtest_main)
+target_link_libraries(test_disaster_relief PRIVATE comuros_testing comuros_process comuros_scenario GTest::gtest_main)
 target_compile_definitions(test_disaster_relief PRIVATE COMUROS_BIN_DIR="${CMAKE_BINARY_DIR}/bin" COMUROS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 comuros_target_defaults(test_disaster_relief)
 gtest_discover_tests(test_disaster_relief DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 240 LABELS integration)
@@ -61,7 +61,7 @@ if(NOT TARGET comuros_fake_llm)
   add_subdirectory(${CMAKE_SOURCE_DIR}/tests/fake_llm ${CMAKE_BINARY_DIR}/tests/fake_llm)
 endif()
 add_executable(test_bad_models test_bad_models.cpp)
-target_link_libraries(test_bad_models PRIVATE comuros_testing comuros_process comuros_fake_llm comuros_gateway
+target_link_libraries(test_bad_models PRIVATE comuros_testing comuros_process comuros_scenario comuros_fake_llm comuros_gateway
                                               GTest::gtest_main)
 target_compile_definitions(test_bad_models PRIVATE COMUROS_BIN_DIR="${CMAKE_BINARY_DIR}/bin" COMUROS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 comuros_target_defaults(test_bad_models)
@@ -74,7 +74,7 @@ comuros_target_defaults(test_crash)
 gtest_discover_tests(test_crash DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 LABELS integration)
 # comuros soak: a minute of mission rounds with faults (nothing stuck), and a frozen world (stuck, detected).
 add_executable(test_soak test_soak.cpp)
-target_link_libraries(test_soak PRIVATE comuros_testing comuros_process nlohmann_json::nlohmann_json GTest::gtest_main)
+target_link_libraries(test_soak PRIVATE comuros_testing comuros_process comuros_scenario nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(test_soak PRIVATE COMUROS_BIN_DIR="${CMAKE_BINARY_DIR}/bin" COMUROS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 comuros_target_defaults(test_soak)
 gtest_discover_tests(test_soak DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 100 LABELS integration)

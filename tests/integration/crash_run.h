@@ -38,7 +38,6 @@ class CrashRun {
     rng_.seed(seed_);
     std::cout << "[crash] " << name << ": seed " << seed_ << " (COMUROS_CRASH_SEED=" << seed_ << " reproduces it)"
               << std::endl;
-    observe();
     const std::filesystem::path bin(COMUROS_BIN_DIR);
     const std::string scenario = std::string(COMUROS_SOURCE_DIR) + "/scenarios/" + scenario_name + "/scenario.json";
     const std::map<std::string, std::string> env{{"COMUROS_DOMAIN", std::to_string(isolation_.domain_id)},
@@ -61,6 +60,7 @@ class CrashRun {
         add("robot-agent/" + robot.name, "comuros-robot-agent", {"--scenario", scenario, "--robot", robot.name});
       }
     }
+    observe();  // after robots_: the driver topics are per robot
   }
   ~CrashRun() {
     group_.stop();
@@ -250,13 +250,13 @@ class CrashRun {
 
   void observe() {
     // The Timeline readers of demo_run.h's DemoRun, without its `comuros demo` child.
-    goals_ = std::make_unique<dds::Reader<DriverGoal>>(participant_, topics::kDriverGoal, [this](const DriverGoal& g) {
+    goals_ = std::make_unique<dds::DriverTopicReaders<DriverGoal>>(participant_, robots_, &topics::DriverTopics::goal, [this](const DriverGoal& g) {
       timeline.add({"goal", g.robot(), g.primitive(), g.goal_id(), -1, g.resume() ? "resume" : ""});
     });
-    results_ = std::make_unique<dds::Reader<DriverResult>>(participant_, topics::kDriverResult, [this](const DriverResult& r) {
+    results_ = std::make_unique<dds::DriverTopicReaders<DriverResult>>(participant_, robots_, &topics::DriverTopics::result, [this](const DriverResult& r) {
       timeline.add({"result", r.robot(), "", r.goal_id(), static_cast<int>(r.code()), r.message()});
     });
-    cancels_ = std::make_unique<dds::Reader<DriverCancel>>(participant_, topics::kDriverCancel, [this](const DriverCancel& c) {
+    cancels_ = std::make_unique<dds::DriverTopicReaders<DriverCancel>>(participant_, robots_, &topics::DriverTopics::cancel, [this](const DriverCancel& c) {
       timeline.add({"cancel", c.robot(), "", c.goal_id(), -1, c.reason()});
     });
     assignments_ = std::make_unique<dds::Reader<TaskAssignment>>(participant_, topics::kTaskAssignment, [this](const TaskAssignment& a) {
@@ -319,9 +319,9 @@ class CrashRun {
   std::vector<std::string> chat_log_;
   std::optional<Plan> plan_;
 
-  std::unique_ptr<dds::Reader<DriverGoal>> goals_;
-  std::unique_ptr<dds::Reader<DriverResult>> results_;
-  std::unique_ptr<dds::Reader<DriverCancel>> cancels_;
+  std::unique_ptr<dds::DriverTopicReaders<DriverGoal>> goals_;
+  std::unique_ptr<dds::DriverTopicReaders<DriverResult>> results_;
+  std::unique_ptr<dds::DriverTopicReaders<DriverCancel>> cancels_;
   std::unique_ptr<dds::Reader<TaskAssignment>> assignments_;
   std::unique_ptr<dds::Reader<ClassifiedEvent>> events_;
   std::unique_ptr<dds::Reader<TaskStatus>> status_;

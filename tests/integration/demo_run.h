@@ -18,11 +18,14 @@
 #include <thread>
 #include <vector>
 
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "comuros/dds/driver_topic_readers.h"
 #include "comuros/dds/reader.h"
 #include "comuros/dds/topics.h"
 #include "comuros/process/process_group.h"
+#include "comuros/scenario/scenario.h"
 #include "comuros/testing/isolation.h"
 
 namespace comuros::testing {
@@ -119,22 +122,6 @@ class DemoRun {
         work_(std::filesystem::temp_directory_path() / ("comuros-" + name + "-" + std::to_string(getpid()))) {
     std::filesystem::remove_all(work_);
     std::filesystem::create_directories(work_);
-    goals_ = std::make_unique<dds::Reader<DriverGoal>>(participant_, topics::kDriverGoal, [this](const DriverGoal& g) {
-      // Text: the arguments ("object=kit_1 target=survivor_1"), and "resume" for a resumed goal.
-      std::string args;
-      for (const Arg& a : g.args()) {
-        args += (args.empty() ? "" : " ") + a.name() + "=" +
-                (a.kind() == ARG_POINT ? "(" + std::to_string(a.x()) + "," + std::to_string(a.y()) + ")" : a.text());
-      }
-      if (g.resume()) args += " resume";
-      timeline.add({"goal", g.robot(), g.primitive(), g.goal_id(), -1, args});
-    });
-    results_ = std::make_unique<dds::Reader<DriverResult>>(participant_, topics::kDriverResult, [this](const DriverResult& r) {
-      timeline.add({"result", r.robot(), "", r.goal_id(), static_cast<int>(r.code()), r.message()});
-    });
-    cancels_ = std::make_unique<dds::Reader<DriverCancel>>(participant_, topics::kDriverCancel, [this](const DriverCancel& c) {
-      timeline.add({"cancel", c.robot(), "", c.goal_id(), -1, c.reason()});
-    });
     assignments_ = std::make_unique<dds::Reader<TaskAssignment>>(
         participant_, topics::kTaskAssignment, [this](const TaskAssignment& a) {
           {
@@ -184,7 +171,36 @@ class DemoRun {
     std::filesystem::remove_all(work_, ignored);
   }
 
+  // The driver topics are per robot: watched for the robots of the scenario
+  // the demo runs (`--scenario`, else comuros demo's default), before it starts.
+  void watch_drivers(const std::vector<std::string>& demo_args) {
+    std::string name = "hardware_experiment";
+    for (size_t i = 0; i + 1 < demo_args.size(); ++i)
+      if (demo_args[i] == "--scenario") name = demo_args[i + 1];
+    const std::string file = std::string(COMUROS_SOURCE_DIR) + "/scenarios/" + name + "/scenario.json";
+    auto loaded = scenario::load(std::filesystem::exists(file) ? file : name);
+    ASSERT_TRUE(loaded) << loaded.error().message;
+    const std::vector<std::string> robots = loaded->robot_names();
+    goals_ = std::make_unique<dds::DriverTopicReaders<DriverGoal>>(participant_, robots, &topics::DriverTopics::goal, [this](const DriverGoal& g) {
+      // Text: the arguments ("object=kit_1 target=survivor_1"), and "resume" for a resumed goal.
+      std::string args;
+      for (const Arg& a : g.args()) {
+        args += (args.empty() ? "" : " ") + a.name() + "=" +
+                (a.kind() == ARG_POINT ? "(" + std::to_string(a.x()) + "," + std::to_string(a.y()) + ")" : a.text());
+      }
+      if (g.resume()) args += " resume";
+      timeline.add({"goal", g.robot(), g.primitive(), g.goal_id(), -1, args});
+    });
+    results_ = std::make_unique<dds::DriverTopicReaders<DriverResult>>(participant_, robots, &topics::DriverTopics::result, [this](const DriverResult& r) {
+      timeline.add({"result", r.robot(), "", r.goal_id(), static_cast<int>(r.code()), r.message()});
+    });
+    cancels_ = std::make_unique<dds::DriverTopicReaders<DriverCancel>>(participant_, robots, &topics::DriverTopics::cancel, [this](const DriverCancel& c) {
+      timeline.add({"cancel", c.robot(), "", c.goal_id(), -1, c.reason()});
+    });
+  }
+
   int run(const std::vector<std::string>& demo_args, std::chrono::seconds timeout = std::chrono::seconds(150)) {
+    watch_drivers(demo_args);
     std::vector<std::string> args{"demo", "--report", (work_ / "report.json").string(), "--no-color", "--logs",
                                   (work_ / "logs" / "system").string()};
     args.insert(args.end(), demo_args.begin(), demo_args.end());
@@ -256,9 +272,9 @@ class DemoRun {
   std::filesystem::path work_;
   bool keep_work_ = false;
   std::mutex mutex_;
-  std::unique_ptr<dds::Reader<DriverGoal>> goals_;
-  std::unique_ptr<dds::Reader<DriverResult>> results_;
-  std::unique_ptr<dds::Reader<DriverCancel>> cancels_;
+  std::unique_ptr<dds::DriverTopicReaders<DriverGoal>> goals_;
+  std::unique_ptr<dds::DriverTopicReaders<DriverResult>> results_;
+  std::unique_ptr<dds::DriverTopicReaders<DriverCancel>> cancels_;
   std::unique_ptr<dds::Reader<TaskAssignment>> assignments_;
   std::unique_ptr<dds::Reader<ClassifiedEvent>> events_;
   std::unique_ptr<dds::Reader<Plan>> plans_;

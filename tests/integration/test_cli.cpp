@@ -123,7 +123,7 @@ TEST_F(CliTest, TopicMonitorOnCycloneSeesTheFastDdsSystem) {
   ASSERT_EQ(listed.first, 0) << listed.second;
   std::map<std::string, nlohmann::json> topics;
   for (const auto& row : nlohmann::json::parse(listed.second)) topics[row["topic"]] = row;
-  for (const char* name : {"comuros/chat", "comuros/plan", "comuros/robot_state", "comuros/driver/goal",
+  for (const char* name : {"comuros/chat", "comuros/plan", "comuros/robot_state", "comuros/driver/waffle/goal",
                            "comuros/llm/request", "comuros/world/state"}) {
     ASSERT_EQ(topics.count(name), 1u) << name << " missing in " << listed.second;
     EXPECT_GE(topics[name]["writers"].get<int>() + topics[name]["readers"].get<int>(), 1) << name;

@@ -19,6 +19,7 @@
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 
+#include "comuros/dds/driver_topic_readers.h"
 #include "comuros/dds/reader.h"
 #include "comuros/dds/topics.h"
 #include "comuros/dds/writer.h"
@@ -197,6 +198,13 @@ TEST_F(Security, ScriptIsIdempotentAndRejectsBadInput) {
     for (const char* file : {"cert.pem", "key.pem", "permissions.p7s", "governance.p7s"})
       EXPECT_TRUE(fs::is_regular_file(work_ / "ids" / id / file)) << id << "/" << file;
   }
+  // The driver topics are per robot: an agent and a driver are granted their own robot's only.
+  for (const char* id : {"agent.waffle", "driver.waffle"}) {
+    const std::string permissions = read_file(work_ / "ids" / id / "permissions.xml");
+    EXPECT_NE(permissions.find("<topic>comuros/driver/waffle/goal</topic>"), std::string::npos) << id;
+    EXPECT_NE(permissions.find("<topic>comuros/driver/waffle/agent</topic>"), std::string::npos) << id;
+    EXPECT_EQ(permissions.find("comuros/driver/burger/"), std::string::npos) << id << " may use burger's driver";
+  }
 }
 
 TEST_F(Security, MissingIdentityIsAClearConfigError) {
@@ -240,7 +248,8 @@ TEST_F(Security, MissionRunsSecuredAndOutsidersCanNeitherReadNorWrite) {
     std::lock_guard<std::mutex> lock(seen.mutex);
     seen.classified_ids.insert(e.id());
   });
-  dds::Reader<DriverGoal> goals(observer, topics::kDriverGoal, [&](const DriverGoal& g) {
+  dds::DriverTopicReaders<DriverGoal> goals(observer, {"robot_dog", "waffle", "burger"}, &topics::DriverTopics::goal,
+                                            [&](const DriverGoal& g) {
     std::lock_guard<std::mutex> lock(seen.mutex);
     seen.driver_goal_robots.insert(g.robot() + ":" + g.goal_id());
   });

@@ -14,6 +14,7 @@
 #include <set>
 #include <thread>
 
+#include "comuros/dds/driver_topic_readers.h"
 #include "comuros/dds/reader.h"
 #include "comuros/dds/topics.h"
 #include "comuros/dds/writer.h"
@@ -76,7 +77,8 @@ TEST(TaskManagerRestart, KilledMidMissionResumesFromItsJournalWithoutRepeatingSt
     seen.assignment_ids[a.task_id() + "/" + a.robot()].insert(a.assignment_id());
     seen.assignments.push_back(a.robot() + ": " + a.text() + " (" + a.assignment_id() + ")");
   });
-  dds::Reader<DriverGoal> goals(participant, topics::kDriverGoal, [&](const DriverGoal& g) {
+  dds::DriverTopicReaders<DriverGoal> goals(participant, {"robot_dog", "waffle", "burger"}, &topics::DriverTopics::goal,
+                                            [&](const DriverGoal& g) {
     std::lock_guard<std::mutex> lock(seen.mutex);
     if (seen.goal_ids.insert(g.goal_id()).second) seen.driver_calls[g.robot()].push_back(g.primitive());
   });

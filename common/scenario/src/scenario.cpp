@@ -1,6 +1,7 @@
 #include "comuros/scenario/scenario.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 
 #include "comuros/json_file.h"
@@ -153,6 +154,11 @@ Status read_robots(const json& root, const fs::path& dir, Scenario& out) {
   if (!robots.is_object()) return invalid("scenario.robots", "must be an object keyed by robot name");
   for (RobotSpec& robot : *config) {
     const std::string where = "scenario.robots." + robot.name;
+    // A robot's name is part of its driver topics' names (comuros/driver/<robot>/...).
+    const bool name_ok = !robot.name.empty() && std::all_of(robot.name.begin(), robot.name.end(), [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_' || c == '-';
+    });
+    if (!name_ok) return invalid(where, "a robot name may hold letters, digits, '_' and '-' only (it names topics)");
     if (!robots.contains(robot.name)) return invalid(where, "missing: every robot of the config needs a type");
     if (!robots[robot.name].is_object()) return invalid(where, "must be an object (type, aliases, start, watch)");
     const Fields fields{robots[robot.name], where};
@@ -503,6 +509,12 @@ double RobotSpec::property(const std::string& key, double fallback) const {
 bool RobotSpec::flag(const std::string& key) const {
   const json properties = type_definition.value("properties", json::object());
   return properties.contains(key) && properties[key].is_boolean() && properties[key].get<bool>();
+}
+
+std::vector<std::string> Scenario::robot_names() const {
+  std::vector<std::string> names;
+  for (const RobotSpec& spec : robots) names.push_back(spec.name);
+  return names;
 }
 
 const RobotSpec* Scenario::robot(const std::string& robot_name) const {

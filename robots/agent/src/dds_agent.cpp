@@ -70,11 +70,14 @@ Expected<std::string> DdsLlmPort::generate(const nlohmann::json& messages, const
 
 // --- driver -----------------------------------------------------------------
 
-DdsDriverPort::DdsDriverPort(dds::Participant& participant, const std::string& robot, const DdsAgentOptions& options)
+DdsDriverPort::DdsDriverPort(dds::Participant& participant, const std::string& robot,
+                             const topics::DriverTopics& link, const DdsAgentOptions& options)
     : robot_(robot),
       options_(options),
-      requester_(participant, topics::kDriverGoal, topics::kDriverResult, "agent/" + robot),
-      cancel_writer_(participant, topics::kDriverCancel) {}
+      goal_topic_(link.goal.name),
+      state_topic_(link.state.name),
+      requester_(participant, link.goal, link.result, "agent/" + robot),
+      cancel_writer_(participant, link.cancel) {}
 
 DdsDriverPort::~DdsDriverPort() {
   std::lock_guard<std::mutex> lock(abandoned_mutex_);
@@ -96,7 +99,7 @@ void DdsDriverPort::on_driver_state(bool alive) { driver_present_ = alive; }
 
 PrimitiveResult DdsDriverPort::execute(const DriverCall& call, const std::atomic<bool>& cancel) {
   if (!requester_.wait_for_service(options_.driver_discovery)) {
-    return {false, "no driver is reachable on " + std::string(topics::kDriverGoal.name), {}};
+    return {false, "no driver is reachable on " + goal_topic_, {}};
   }
   // A driver that went away may be restarting: give it the discovery time to come back.
   const auto discovery_until = std::chrono::steady_clock::now() + options_.driver_discovery;
@@ -104,7 +107,7 @@ PrimitiveResult DdsDriverPort::execute(const DriverCall& call, const std::atomic
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   if (!driver_alive()) {
-    return {false, "the driver of " + robot_ + " is gone (no " + std::string(topics::kDriverState.name) +
+    return {false, "the driver of " + robot_ + " is gone (no " + state_topic_ +
                        " from it within " + std::to_string(options_.driver_discovery.count()) + " ms)", {}};
   }
   DriverGoal goal;
@@ -160,7 +163,7 @@ PrimitiveResult DdsDriverPort::execute(const DriverCall& call, const std::atomic
     if (driver_lost) {
       spdlog::warn("{}: driver lost during {} ({})", robot_, call.primitive, call.goal_id);
       return {false, "failed: the driver of " + robot_ + " went away during " + call.primitive + " (no " +
-                         std::string(topics::kDriverState.name) + " from it); the goal is abandoned", {}};
+                         state_topic_ + " from it); the goal is abandoned", {}};
     }
     return {false, "cancelled; the driver did not confirm within " +
                        std::to_string(options_.cancel_grace.count()) + " ms", {}};
@@ -192,10 +195,11 @@ void DdsDriverPort::cancel(const std::string& goal_id, const std::string& reason
 
 // --- outputs ----------------------------------------------------------------
 
-DdsOutputs::DdsOutputs(dds::Participant& participant)
+DdsOutputs::DdsOutputs(dds::Participant& participant, const topics::DriverTopics& link)
     : status_writer_(participant, topics::kTaskStatus),
       chat_writer_(participant, topics::kChatWriter),
-      state_writer_(participant, topics::kRobotState) {}
+      state_writer_(participant, topics::kRobotState),
+      driver_link_writer_(participant, link.agent) {}
 
 void DdsOutputs::task_status(const TaskStatus& status) {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -210,26 +214,31 @@ void DdsOutputs::chat(const ChatMessage& message) {
 void DdsOutputs::robot_state(const RobotState& state) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (Status written = state_writer_.write(state); !written) spdlog::warn("{}", written.error().message);
+  // The driver's copy: how it tells this agent is alive (topics::DriverTopics::agent).
+  if (Status written = driver_link_writer_.write(state); !written) spdlog::warn("{}", written.error().message);
 }
 
 // --- the agent --------------------------------------------------------------
 
 DdsAgent::DdsAgent(dds::Participant& participant, AgentConfig config, DdsAgentOptions options)
-    : llm_(participant, config.robot.name, options.code_timeout),
-      driver_(participant, config.robot.name, options),
-      outputs_(participant) {
+    : link_(topics::driver_topics(config.robot.name)),
+      llm_(participant, config.robot.name, options.code_timeout),
+      driver_(participant, config.robot.name, link_, options),
+      outputs_(participant, link_) {
   const std::string robot = config.robot.name;
   core_ = std::make_unique<AgentCore>(std::move(config), llm_, driver_, outputs_);
   // Gone (no writer left) or silent past the deadline: a killed process's
   // instances do not reliably end here, so silence is what tells.
-  auto driver_gone = [this, robot](const DriverState& key, const char* why) {
-    if (key.robot() != robot) return;
+  auto driver_gone = [this](const DriverState&, const char* why) {
     driver_.on_driver_state(false);
     core_->on_driver_gone(why);
   };
   driver_states_ = std::make_unique<dds::Reader<DriverState>>(
-      participant, topics::kDriverState,
+      participant, link_.state,
       [this, robot](const DriverState& state) {
+        // Only this robot's driver writes here; a sample naming another robot
+        // is a misconfigured driver's: the core drops it, and it does not
+        // count as this robot's driver being alive.
         if (state.robot() == robot) driver_.on_driver_state(true);
         core_->on_driver_state(state);
       },

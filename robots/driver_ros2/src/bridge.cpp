@@ -73,18 +73,25 @@ struct Ros2Bridge::Impl {
       : config(std::move(cfg)),
         cmd_vel_name(dds_topic_name(config.ros_namespace, "cmd_vel")),
         odom_name(dds_topic_name(config.ros_namespace, "odom")),
-        cmd_vel(ros, dds::TopicDef<Twist>{cmd_vel_name.c_str(), dds::QosOptions::command(10)}),
-        feedback_writer(comuros, topics::kDriverFeedback),
-        state_writer(comuros, topics::kDriverState) {
+        link(topics::driver_topics(config.robot)),
+        cmd_vel(ros, dds::TopicDef<Twist>{cmd_vel_name, dds::QosOptions::command(10)}),
+        feedback_writer(comuros, link.feedback),
+        state_writer(comuros, link.state) {
     // Best effort matches both reliable and best-effort odometry publishers.
     odom_reader = std::make_unique<dds::Reader<Odometry>>(
-        ros, dds::TopicDef<Odometry>{odom_name.c_str(), dds::QosOptions::stream()},
+        ros, dds::TopicDef<Odometry>{odom_name, dds::QosOptions::stream()},
         [this](const Odometry& odom) { on_odometry(odom); });
-    cancel_reader = std::make_unique<dds::Reader<DriverCancel>>(comuros, topics::kDriverCancel,
+    cancel_reader = std::make_unique<dds::Reader<DriverCancel>>(comuros, link.cancel,
                                                                 [this](const DriverCancel& c) { on_cancel(c); });
-    goal_replier = std::make_unique<GoalReplier>(comuros, topics::kDriverGoal, topics::kDriverResult,
+    goal_replier = std::make_unique<GoalReplier>(comuros, link.goal, link.result,
                                                  [this](const DriverGoal& goal, Reply reply) {
-                                                   if (goal.robot() != config.robot) return;
+                                                   if (goal.robot() != config.robot) {  // misaddressed: refused
+                                                     reply(result(goal, DRIVER_REJECTED,
+                                                                  "a goal for robot '" + goal.robot() + "' on " +
+                                                                      link.goal.name + ": not run",
+                                                                  false));
+                                                     return;
+                                                   }
                                                    submit(goal, std::move(reply));
                                                  });
     control_thread = std::thread([this] { control_loop(); });
@@ -325,6 +332,7 @@ struct Ros2Bridge::Impl {
   BridgeConfig config;
   std::string cmd_vel_name;
   std::string odom_name;
+  topics::DriverTopics link;  // comuros/driver/<robot>/...
   dds::Writer<Twist> cmd_vel;
   dds::Writer<DriverFeedback> feedback_writer;
   dds::Writer<DriverState> state_writer;

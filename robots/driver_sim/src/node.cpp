@@ -84,9 +84,10 @@ struct DriverNode::Impl {
        NodeOptions options)
       : robot(robot_spec(scenario, robot_name).name),
         team(scenario.team_of(robot) != nullptr ? scenario.team_of(robot)->name : ""),
+        link(topics::driver_topics(robot)),
         port(participant, robot),
-        feedback_writer(participant, topics::kDriverFeedback),
-        state_writer(participant, topics::kDriverState),
+        feedback_writer(participant, link.feedback),
+        state_writer(participant, link.state),
         event_writer(participant, topics::kRawEvent),
         driver(std::make_unique<Driver>(scenario, robot, port,
                                         [this](const DriverFeedback& feedback) {
@@ -135,21 +136,22 @@ struct DriverNode::Impl {
     world_reader = std::make_unique<dds::Reader<WorldState>>(participant, topics::kWorldState,
                                                              [this](const WorldState& state) { on_world(state); });
     cancel_reader = std::make_unique<dds::Reader<DriverCancel>>(
-        participant, topics::kDriverCancel, [this](const DriverCancel& cancel) {
-          if (cancel.robot() != robot) return;
+        participant, link.cancel, [this](const DriverCancel& cancel) {
+          if (cancel.robot() != robot) return;  // a misaddressed cancel: not ours
           spdlog::info("{}: cancel {} ({})", robot, cancel.goal_id().empty() ? "*" : cancel.goal_id(), cancel.reason());
           driver->cancel(cancel.goal_id(), cancel.reason());
         });
-    // The robot's agent publishes comuros/robot_state with a liveliness lease.
-    // When it is gone (killed, machine lost) nobody waits for this driver's
-    // result any more and the task manager replans the robot's work: stop the
-    // running goal instead of finishing it behind everyone's back. The
-    // returning agent reads the real state from comuros/driver/state.
-    // Gone: the instance ended, or silent for kAgentSilence (the deadline
-    // requested: agents write the state at least every 2 s; a killed
-    // process's instances do not reliably end on this DDS stack).
+    // The robot's agent writes its robot state to this driver too
+    // (comuros/driver/<robot>/agent). When it is gone (killed, machine lost)
+    // nobody waits for this driver's result any more and the task manager
+    // replans the robot's work: stop the running goal instead of finishing it
+    // behind everyone's back. The returning agent reads the real state from
+    // the driver's state topic. Gone: the instance ended, or silent for
+    // kAgentSilence (the deadline requested: agents write the state at least
+    // every 2 s; a killed process's instances do not reliably end on this
+    // DDS stack).
     agent_reader = std::make_unique<dds::Reader<RobotState>>(
-        participant, topics::kRobotState, [](const RobotState&) {},
+        participant, link.agent, [](const RobotState&) {},
         [this](const RobotState& key, dds::InstanceGone) {
           if (key.robot() == robot) agent_gone("its robot_state instance ended");
         },
@@ -158,9 +160,18 @@ struct DriverNode::Impl {
                                             agent_gone("no robot_state from it for " +
                                                        std::to_string(kAgentSilence.count()) + " ms");
                                           }});
-    goal_replier = std::make_unique<GoalReplier>(participant, topics::kDriverGoal, topics::kDriverResult,
+    goal_replier = std::make_unique<GoalReplier>(participant, link.goal, link.result,
                                                  [this](const DriverGoal& goal, GoalReplier::Reply reply) {
-                                                   if (goal.robot() != robot) return;  // another robot's driver answers
+                                                   if (goal.robot() != robot) {  // misaddressed: refused, not run
+                                                     DriverResult refused;
+                                                     refused.robot(robot);
+                                                     refused.goal_id(goal.goal_id());
+                                                     refused.code(DRIVER_REJECTED);
+                                                     refused.message("a goal for robot '" + goal.robot() +
+                                                                     "' on " + link.goal.name + ": not run");
+                                                     reply(std::move(refused));
+                                                     return;
+                                                   }
                                                    // The state the goal left behind goes out before its
                                                    // result, not up to 100 ms later: the agent reports the
                                                    // step finished with the state that shows it.
@@ -214,9 +225,9 @@ struct DriverNode::Impl {
 
   // Written when it changed, and again kStateRefresh after the last write
   // (agents and the task manager take a driver silent for 2.5 s as gone): an
-  // idle robot costs its readers one sample a second. Every agent reads every
-  // driver's state, so with N robots an unchanged state written at 10 Hz made
-  // 10 N^2 deliveries a second for nothing. The thread wakes when a world
+  // idle robot costs its readers one sample a second. Before the driver topics were
+  // per robot every agent read every driver's state, so with N robots an
+  // unchanged state written at 10 Hz made 10 N^2 deliveries a second. The thread wakes when a world
   // state arrives (the only input of the state besides goal results, which
   // write it themselves) or when the refresh is due, not at a fixed 10 Hz
   // (docs/performance.md, "Idle wake-ups, session 7"). The topic is
@@ -286,6 +297,7 @@ struct DriverNode::Impl {
 
   std::string robot;
   std::string team;  // the formation team the robot belongs to, or ""
+  topics::DriverTopics link;  // comuros/driver/<robot>/...
   DdsWorldPort port;
   dds::Writer<DriverFeedback> feedback_writer;
   dds::Writer<DriverState> state_writer;

@@ -72,7 +72,8 @@ TEST(AgentOverDds, RunsAnAssignmentAndHonoursAStop) {
   std::vector<DriverCancel> cancels;
   std::vector<std::pair<dds::Replier<DriverGoal, DriverResult>::Reply, DriverResult>> held_goals;
   dds::Replier<DriverGoal, DriverResult> driver(
-      world, topics::kDriverGoal, topics::kDriverResult, [&](const DriverGoal& goal, auto reply) {
+      world, topics::driver_topics("waffle").goal, topics::driver_topics("waffle").result,
+      [&](const DriverGoal& goal, auto reply) {
         DriverResult result;
         result.robot(goal.robot());
         result.goal_id(goal.goal_id());
@@ -93,7 +94,7 @@ TEST(AgentOverDds, RunsAnAssignmentAndHonoursAStop) {
         result.code(DRIVER_REJECTED);
         reply(result);
       });
-  dds::Reader<DriverCancel> cancel_reader(world, topics::kDriverCancel, [&](const DriverCancel& cancel) {
+  dds::Reader<DriverCancel> cancel_reader(world, topics::driver_topics("waffle").cancel, [&](const DriverCancel& cancel) {
     std::lock_guard<std::mutex> lock(driver_mutex);
     cancels.push_back(cancel);
     auto found = long_goals.find(cancel.goal_id());
@@ -115,7 +116,7 @@ TEST(AgentOverDds, RunsAnAssignmentAndHonoursAStop) {
     if (s.robot() == "waffle") ++robot_states;
   });
   dds::Writer<TaskAssignment> assignments(world, topics::kTaskAssignment);
-  dds::Writer<DriverState> driver_states(world, topics::kDriverState);
+  dds::Writer<DriverState> driver_states(world, topics::driver_topics("waffle").state);
 
   dds::Participant agent_side(comuros::testing::participant_options(isolation, "agent"));
   DdsAgent agent(agent_side, testing::waffle_config());
@@ -221,7 +222,7 @@ TEST(AgentOverDds, ASilentDriverIsReportedAndItsReturnToo) {
     std::lock_guard<std::mutex> lock(mutex);
     return std::count_if(seen.begin(), seen.end(), [&](const RobotState& s) { return s.available() == available; });
   };
-  dds::Writer<DriverState> driver_states(world, topics::kDriverState);
+  dds::Writer<DriverState> driver_states(world, topics::driver_topics("waffle").state);
 
   dds::Participant agent_side(comuros::testing::participant_options(isolation, "agent"));
   DdsAgentOptions options;

@@ -21,12 +21,13 @@ TEST(DeadlineOverDds, ALongPrimitivePastTheDeadlineIsCancelledAtTheDriver) {
   std::mutex mutex;
   std::map<std::string, dds::Replier<DriverGoal, DriverResult>::Reply> running;
   std::vector<DriverCancel> cancels;
-  dds::Replier<DriverGoal, DriverResult> driver(driver_side, topics::kDriverGoal, topics::kDriverResult,
+  const topics::DriverTopics link = topics::driver_topics("waffle");
+  dds::Replier<DriverGoal, DriverResult> driver(driver_side, link.goal, link.result,
                                                 [&](const DriverGoal& goal, auto reply) {
                                                   std::lock_guard<std::mutex> lock(mutex);
                                                   running.emplace(goal.goal_id(), reply);  // never ends by itself
                                                 });
-  dds::Reader<DriverCancel> cancel_reader(driver_side, topics::kDriverCancel, [&](const DriverCancel& cancel) {
+  dds::Reader<DriverCancel> cancel_reader(driver_side, link.cancel, [&](const DriverCancel& cancel) {
     std::lock_guard<std::mutex> lock(mutex);
     cancels.push_back(cancel);
     if (auto found = running.find(cancel.goal_id()); found != running.end()) {
@@ -41,7 +42,7 @@ TEST(DeadlineOverDds, ALongPrimitivePastTheDeadlineIsCancelledAtTheDriver) {
   });
 
   dds::Participant agent_side(comuros::testing::participant_options(isolation, "agent"));
-  DdsDriverPort port(agent_side, "waffle", DdsAgentOptions{});
+  DdsDriverPort port(agent_side, "waffle", link, DdsAgentOptions{});
   SandboxLimits limits;
   limits.wall_timeout = 1500ms;  // room for discovery before the call starts
   ProgramRunner runner("waffle", testing::arm_primitives(), port, limits);

@@ -126,8 +126,8 @@ class Ros2BridgeTest : public ::testing::Test {
     config.limits.max_angular_rps = 3.0;
     bridge_ = std::make_unique<Ros2Bridge>(*bridge_side_, *bridge_ros_, config);
     agent_ = std::make_unique<dds::Participant>(comuros::testing::participant_options(isolation_, "agent"));
-    goals_ = std::make_unique<dds::Requester<DriverGoal, DriverResult>>(*agent_, topics::kDriverGoal,
-                                                                         topics::kDriverResult, "agent/tb3");
+    goals_ = std::make_unique<dds::Requester<DriverGoal, DriverResult>>(*agent_, topics::driver_topics("tb3").goal,
+                                                                         topics::driver_topics("tb3").result, "agent/tb3");
     ASSERT_TRUE(bridge_->wait_for_odometry(10s)) << "no Odometry_ from the peer on rt/odom";
   }
   void TearDown() override {
@@ -154,7 +154,7 @@ TEST_F(Ros2BridgeTest, TheRosTypesCarryTheRos2WireNames) {
 
 TEST_F(Ros2BridgeTest, GoToDrivesTheRobotWithTwistFromOdometry) {
   std::atomic<int> states{0};
-  dds::Reader<DriverState> state_reader(*agent_, topics::kDriverState, [&](const DriverState& s) {
+  dds::Reader<DriverState> state_reader(*agent_, topics::driver_topics("tb3").state, [&](const DriverState& s) {
     if (s.robot() == "tb3") ++states;
   });
   auto result = goals_->call(go_to(1.0, 0.5), 30s);
@@ -174,10 +174,19 @@ TEST_F(Ros2BridgeTest, GoToDrivesTheRobotWithTwistFromOdometry) {
   ASSERT_TRUE(rejected);
   EXPECT_EQ(rejected->code(), DRIVER_REJECTED);
   EXPECT_NE(rejected->message().find("go_to"), std::string::npos);
+  // A goal naming another robot on tb3's topics is refused, not driven.
+  const int twists = robot_->moving_twists();
+  DriverGoal misaddressed = go_to(3.0, 0.0);
+  misaddressed.robot("burger");
+  auto refused = goals_->call(misaddressed, 10s);
+  ASSERT_TRUE(refused) << refused.error().message;
+  EXPECT_EQ(refused->code(), DRIVER_REJECTED);
+  EXPECT_EQ(refused->message(), "a goal for robot 'burger' on comuros/driver/tb3/goal: not run");
+  EXPECT_EQ(robot_->moving_twists(), twists);
 }
 
 TEST_F(Ros2BridgeTest, ACancelStopsTheRobotAndEndsTheGoalCancelled) {
-  dds::Writer<DriverCancel> cancels(*agent_, topics::kDriverCancel);
+  dds::Writer<DriverCancel> cancels(*agent_, topics::driver_topics("tb3").cancel);
   ASSERT_TRUE(cancels.wait_for_readers(1, 10s));
   std::optional<Expected<DriverResult>> result;
   std::thread caller([&] { result.emplace(goals_->call(go_to(50.0, 0.0), 30s)); });

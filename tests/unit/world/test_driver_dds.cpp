@@ -10,6 +10,7 @@
 #include <thread>
 #include <vector>
 
+#include "comuros/dds/driver_topic_readers.h"
 #include "comuros/dds/reader.h"
 #include "comuros/dds/request_reply.h"
 #include "comuros/dds/topics.h"
@@ -55,27 +56,31 @@ class DriverSim : public ::testing::Test {
           std::make_unique<driver_sim::DriverNode>(*participants_.back(), scenario_, robot, options_for(robot)));
     }
     client_participant_ = std::make_unique<dds::Participant>(testing::participant_options(isolation_, "client"));
-    goals_ = std::make_unique<GoalRequester>(*client_participant_, topics::kDriverGoal, topics::kDriverResult, "test");
-    cancels_ = std::make_unique<dds::Writer<DriverCancel>>(*client_participant_, topics::kDriverCancel);
+    for (const char* robot : {"robot_dog", "waffle", "burger"}) {
+      const topics::DriverTopics link = topics::driver_topics(robot);
+      goals_[robot] = std::make_unique<GoalRequester>(*client_participant_, link.goal, link.result, "test");
+      cancels_[robot] = std::make_unique<dds::Writer<DriverCancel>>(*client_participant_, link.cancel);
+    }
     events_ = std::make_unique<dds::Reader<RawEvent>>(*client_participant_, topics::kRawEvent, [this](const RawEvent& e) {
       std::lock_guard<std::mutex> lock(mutex_);
       events_seen_.push_back(e);
     });
-    states_ = std::make_unique<dds::Reader<DriverState>>(*client_participant_, topics::kDriverState,
-                                                         [this](const DriverState& s) {
-                                                           std::lock_guard<std::mutex> lock(mutex_);
-                                                           driver_states_[s.robot()] = s;
-                                                         });
+    states_ = std::make_unique<dds::DriverTopicReaders<DriverState>>(
+        *client_participant_, std::vector<std::string>{"robot_dog", "waffle", "burger"}, &topics::DriverTopics::state,
+        [this](const DriverState& s) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          driver_states_[s.robot()] = s;
+        });
     for (auto& driver : drivers_) ASSERT_TRUE(driver->wait_for_world(10s));
-    ASSERT_TRUE(cancels_->wait_for_readers(3, 10s));
+    for (auto& [robot, writer] : cancels_) ASSERT_TRUE(writer->wait_for_readers(1, 10s)) << robot;
     ASSERT_TRUE(testing::eventually([&] { return events_->matched_writers() >= 1; }, 10s));
   }
 
   void TearDown() override {
     states_.reset();
     events_.reset();
-    cancels_.reset();
-    goals_.reset();
+    cancels_.clear();
+    goals_.clear();
     drivers_.clear();  // cancels running goals while the world still answers
     participants_.clear();
     world_.reset();
@@ -86,8 +91,14 @@ class DriverSim : public ::testing::Test {
   // Each robot's driver options; the default is what a scenario without perception blocks gets.
   virtual driver_sim::NodeOptions options_for(const std::string&) { return {}; }
 
+  // The goal goes to its robot's driver topics.
+  Expected<DriverResult> call(const DriverGoal& g, std::chrono::milliseconds timeout) {
+    return goals_.at(g.robot())->call(g, timeout);
+  }
+  bool send_cancel(const DriverCancel& c) { return static_cast<bool>(cancels_.at(c.robot())->write(c)); }
+
   DriverResult run(const DriverGoal& g, std::chrono::milliseconds timeout = 60s) {
-    auto reply = goals_->call(g, timeout);
+    auto reply = call(g, timeout);
     EXPECT_TRUE(reply) << (reply ? "" : reply.error().message);
     return reply ? *reply : DriverResult{};
   }
@@ -110,10 +121,10 @@ class DriverSim : public ::testing::Test {
   std::vector<std::unique_ptr<dds::Participant>> participants_;
   std::vector<std::unique_ptr<driver_sim::DriverNode>> drivers_;
   std::unique_ptr<dds::Participant> client_participant_;
-  std::unique_ptr<GoalRequester> goals_;
-  std::unique_ptr<dds::Writer<DriverCancel>> cancels_;
+  std::map<std::string, std::unique_ptr<GoalRequester>> goals_;
+  std::map<std::string, std::unique_ptr<dds::Writer<DriverCancel>>> cancels_;
   std::unique_ptr<dds::Reader<RawEvent>> events_;
-  std::unique_ptr<dds::Reader<DriverState>> states_;
+  std::unique_ptr<dds::DriverTopicReaders<DriverState>> states_;
   std::mutex mutex_;
   std::vector<RawEvent> events_seen_;
   std::map<std::string, DriverState> driver_states_;
@@ -184,9 +195,23 @@ TEST_F(DriverSim, RejectsUnknownPrimitivesWrongArgsAndRepeatsResultsByGoalId) {
   EXPECT_NEAR(entity("burger").y, -1.2, 1e-3);
 }
 
+// Each robot's driver topics are its own: a goal naming another robot on
+// them is a configuration error, refused with a message, and nothing moves.
+TEST_F(DriverSim, AGoalNamingAnotherRobotOnARobotsTopicsIsRefused) {
+  const world::Entity before = entity("burger");
+  auto reply = goals_.at("robot_dog")->call(goal("burger", "go_to", {point("target", 2.0, -1.2)}), 10s);
+  ASSERT_TRUE(reply) << reply.error().message;
+  EXPECT_EQ(reply->code(), DRIVER_REJECTED);
+  EXPECT_EQ(reply->message(), "a goal for robot 'burger' on comuros/driver/robot_dog/goal: not run");
+  std::this_thread::sleep_for(300ms);
+  EXPECT_DOUBLE_EQ(entity("burger").x, before.x);
+  EXPECT_DOUBLE_EQ(entity("burger").y, before.y);
+  EXPECT_FALSE(entity("robot_dog").moving);
+}
+
 TEST_F(DriverSim, CancelDuringALongWalkEndsQuicklyAndStopsTheRobot) {
   DriverGoal walk = goal("robot_dog", "walk_to", {point("target", 60.0, 0.0)});
-  auto pending = std::async(std::launch::async, [&] { return goals_->call(walk, 60s); });
+  auto pending = std::async(std::launch::async, [&] { return call(walk, 60s); });
   ASSERT_TRUE(testing::eventually([&] { return entity("robot_dog").x > 0.3; }, 10s));
   // A second goal while busy is rejected.
   DriverResult busy = run(goal("robot_dog", "sit", {}));
@@ -197,7 +222,7 @@ TEST_F(DriverSim, CancelDuringALongWalkEndsQuicklyAndStopsTheRobot) {
   cancel.robot("robot_dog");
   cancel.reason("test says stop");
   const auto sent = std::chrono::steady_clock::now();
-  ASSERT_TRUE(cancels_->write(cancel));
+  ASSERT_TRUE(send_cancel(cancel));
   ASSERT_EQ(pending.wait_for(10s), std::future_status::ready);
   EXPECT_LT(std::chrono::steady_clock::now() - sent, 5s);
   auto result = pending.get();
@@ -217,13 +242,13 @@ TEST_F(DriverSim, CancelDuringALongWalkEndsQuicklyAndStopsTheRobot) {
   resume.goal_id(unique_id("resume"));
   resume.primitive("walk_to");
   resume.resume(true);
-  auto resumed = std::async(std::launch::async, [&] { return goals_->call(resume, 60s); });
+  auto resumed = std::async(std::launch::async, [&] { return call(resume, 60s); });
   ASSERT_TRUE(testing::eventually([&] { return entity("robot_dog").x > x + 0.3; }, 10s));
   DriverCancel again;
   again.robot("robot_dog");
   again.goal_id(resume.goal_id());
   again.reason("enough");
-  ASSERT_TRUE(cancels_->write(again));
+  ASSERT_TRUE(send_cancel(again));
   ASSERT_EQ(resumed.wait_for(10s), std::future_status::ready);
   auto second = resumed.get();
   ASSERT_TRUE(second);
@@ -315,14 +340,15 @@ TEST_F(DriverSimCamera, BurgersCameraSeesTheDropOnce) {
 
 TEST_F(DriverSim, FeedbackWhileRunningAndStoppingTheDriverCancelsItsGoal) {
   std::vector<DriverFeedback> feedback;
-  dds::Reader<DriverFeedback> feedback_reader(*client_participant_, topics::kDriverFeedback,
-                                              [&](const DriverFeedback& f) {
-                                                std::lock_guard<std::mutex> lock(mutex_);
-                                                feedback.push_back(f);
-                                              });
+  dds::DriverTopicReaders<DriverFeedback> feedback_reader(
+      *client_participant_, std::vector<std::string>{"robot_dog", "waffle", "burger"}, &topics::DriverTopics::feedback,
+      [&](const DriverFeedback& f) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        feedback.push_back(f);
+      });
   ASSERT_TRUE(testing::eventually([&] { return feedback_reader.matched_writers() >= 3; }, 10s));
   DriverGoal walk = goal("robot_dog", "walk_to", {point("target", 60.0, 0.0)});
-  auto pending = std::async(std::launch::async, [&] { return goals_->call(walk, 60s); });
+  auto pending = std::async(std::launch::async, [&] { return call(walk, 60s); });
   ASSERT_TRUE(testing::eventually(
       [&] {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -344,7 +370,7 @@ TEST_F(DriverSim, FeedbackWhileRunningAndStoppingTheDriverCancelsItsGoal) {
 // The canonical experiment, driven by hand: drop, stop, sit, pick, load, stand, resume.
 TEST_F(DriverSim, RecoveryAfterTheDropThenTheCarryResumes) {
   DriverGoal carry = goal("robot_dog", "carry_to", {text("object", "green_object"), point("target", 4.0, 0.0)});
-  auto pending = std::async(std::launch::async, [&] { return goals_->call(carry, 60s); });
+  auto pending = std::async(std::launch::async, [&] { return call(carry, 60s); });
   ASSERT_TRUE(testing::eventually(
       [&] {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -354,7 +380,7 @@ TEST_F(DriverSim, RecoveryAfterTheDropThenTheCarryResumes) {
   DriverCancel stop;
   stop.robot("robot_dog");
   stop.reason("green_object fell");
-  ASSERT_TRUE(cancels_->write(stop));
+  ASSERT_TRUE(send_cancel(stop));
   ASSERT_EQ(pending.wait_for(10s), std::future_status::ready);
   auto cancelled = pending.get();
   ASSERT_TRUE(cancelled);

@@ -29,6 +29,7 @@
 #include "comuros/bench/stats.h"
 #include "comuros/bench/table.h"
 #include "comuros/clock.h"
+#include "comuros/dds/driver_topic_readers.h"
 #include "comuros/dds/reader.h"
 #include "comuros/dds/writer.h"
 #include "comuros/ids.h"
@@ -66,9 +67,10 @@ class DriverTraffic {
     std::string robot;
   };
 
-  explicit DriverTraffic(dds::Participant& participant)
-      : goals_(participant, topics::kDriverGoal, [this](const DriverGoal& goal) { add(goal_arrivals_, goal.robot()); }),
-        cancels_(participant, topics::kDriverCancel,
+  DriverTraffic(dds::Participant& participant, const std::vector<std::string>& robots)
+      : goals_(participant, robots, &topics::DriverTopics::goal,
+               [this](const DriverGoal& goal) { add(goal_arrivals_, goal.robot()); }),
+        cancels_(participant, robots, &topics::DriverTopics::cancel,
                  [this](const DriverCancel& cancel) { add(cancel_arrivals_, cancel.robot()); }),
         statuses_(participant, topics::kTaskStatus, [this](const TaskStatus& status) {
           if (status.state() == TASK_COMPLETED) add(completions_, status.robot());
@@ -160,8 +162,8 @@ class DriverTraffic {
   std::vector<Arrival> goal_arrivals_, cancel_arrivals_, completions_, raw_event_arrivals_;
   std::vector<Arrival> stage_arrivals_;  // `robot` holds the stage's name
   std::map<std::string, std::string> route_of_;  // llm request id -> route
-  dds::Reader<DriverGoal> goals_;
-  dds::Reader<DriverCancel> cancels_;
+  dds::DriverTopicReaders<DriverGoal> goals_;
+  dds::DriverTopicReaders<DriverCancel> cancels_;
   dds::Reader<TaskStatus> statuses_;
   dds::Reader<RawEvent> raw_events_;
   dds::Reader<LlmRequest> llm_requests_;
@@ -222,7 +224,7 @@ int bench_latency(int argc, char** argv) {
   env["COMUROS_TIME_SCALE"] = std::to_string(time_scale);
   dds::Participant participant(options);
   MissionObserver observer(participant, {});
-  DriverTraffic traffic(participant);
+  DriverTraffic traffic(participant, scenario->robot_names());
   dds::Writer<UserCommand> commands(participant, topics::kUserCommand);
   dds::Writer<RawEvent> events(participant, topics::kRawEvent);
   process::ProcessGroup group(bench_log_dir("latency", args->get("logs")));
@@ -283,7 +285,7 @@ int bench_latency(int argc, char** argv) {
     run_env["COMUROS_PARTITION"] = run_options.partition;
     dds::Participant run_participant(run_options);
     MissionObserver run_observer(run_participant, {});
-    DriverTraffic run_traffic(run_participant);
+    DriverTraffic run_traffic(run_participant, scenario->robot_names());
     dds::Writer<UserCommand> run_commands(run_participant, topics::kUserCommand);
     process::ProcessGroup run_group(group.log_dir() / ("event-" + std::to_string(i)));
     const std::string where = "event run " + std::to_string(i) + ": ";

@@ -24,6 +24,7 @@
 #include "comuros/bench/stats.h"
 #include "comuros/bench/table.h"
 #include "comuros/bench/team_scenario.h"
+#include "comuros/dds/driver_topic_readers.h"
 #include "comuros/clock.h"
 #include "comuros/dds/reader.h"
 #include "comuros/dds/writer.h"
@@ -51,11 +52,12 @@ int fail(const std::string& message, const process::ProcessGroup& group) {
 // First IN_PROGRESS status and first driver goal per robot after a moment.
 class FirstArrivals {
  public:
-  explicit FirstArrivals(dds::Participant& participant)
+  FirstArrivals(dds::Participant& participant, const std::vector<std::string>& robots)
       : statuses_(participant, topics::kTaskStatus, [this](const TaskStatus& status) {
           if (status.state() == TASK_IN_PROGRESS) note(in_progress_, status.robot());
         }),
-        goals_(participant, topics::kDriverGoal, [this](const DriverGoal& goal) { note(goals_at_, goal.robot()); }) {}
+        goals_(participant, robots, &topics::DriverTopics::goal,
+               [this](const DriverGoal& goal) { note(goals_at_, goal.robot()); }) {}
 
   void start(Clock::time_point since) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -89,7 +91,7 @@ class FirstArrivals {
   std::optional<Clock::time_point> since_;
   std::map<std::string, Clock::time_point> in_progress_, goals_at_;
   dds::Reader<TaskStatus> statuses_;
-  dds::Reader<DriverGoal> goals_;
+  dds::DriverTopicReaders<DriverGoal> goals_;
 };
 
 int bench_scale(int argc, char** argv) {
@@ -132,7 +134,7 @@ int bench_scale(int argc, char** argv) {
   dds::ParticipantOptions options = bench_participant_options("scale");
   dds::Participant participant(options);
   MissionObserver observer(participant, {});
-  FirstArrivals arrivals(participant);
+  FirstArrivals arrivals(participant, scenario->robot_names());
   dds::Writer<UserCommand> commands(participant, topics::kUserCommand);
   auto send = [&](const std::string& text) -> Expected<UserCommand> {
     UserCommand command;

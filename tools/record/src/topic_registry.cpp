@@ -1,6 +1,9 @@
 #include "comuros/record/topic_registry.h"
 
 #include <cstring>
+#include <deque>
+#include <mutex>
+#include <optional>
 
 #include <fastdds/rtps/common/SerializedPayload.h>
 
@@ -76,26 +79,39 @@ TopicEntry entry(const dds::TopicDef<T>& topic) {
   typename dds::TypeSupportFor<T>::type support;
   return TopicEntry{
       topic.name, support.getName(),
-      [&topic](dds::Participant& participant, CdrSink sink) -> std::unique_ptr<TopicSubscription> {
+      [topic](dds::Participant& participant, CdrSink sink) -> std::unique_ptr<TopicSubscription> {
         return std::make_unique<TypedSubscription<T>>(participant, topic, std::move(sink));
       },
-      [&topic](dds::Participant& participant) -> std::unique_ptr<TopicPublication> {
+      [topic](dds::Participant& participant) -> std::unique_ptr<TopicPublication> {
         return std::make_unique<TypedPublication<T>>(participant, topic);
       }};
+}
+
+// The entry of one robot's driver topic ("comuros/driver/<robot>/goal", ...), or none.
+std::optional<TopicEntry> driver_entry(const std::string& name) {
+  const std::string robot = topics::driver_topic_robot(name);
+  if (robot.empty()) return std::nullopt;
+  const topics::DriverTopics link = topics::driver_topics(robot);
+  if (name == link.goal.name) return entry(link.goal);
+  if (name == link.feedback.name) return entry(link.feedback);
+  if (name == link.result.name) return entry(link.result);
+  if (name == link.cancel.name) return entry(link.cancel);
+  if (name == link.state.name) return entry(link.state);
+  if (name == link.agent.name) return entry(link.agent);
+  return std::nullopt;
 }
 
 }  // namespace
 
 const std::vector<TopicEntry>& all_topics() {
-  // One entry per TopicDef of topics.h (a topic added there must be added here to be recordable).
+  // One entry per TopicDef of topics.h (a topic added there must be added
+  // here to be recordable); the per-robot driver topics come from find_topic.
   static const std::vector<TopicEntry> entries{
       entry(topics::kChat),           entry(topics::kUserCommand),    entry(topics::kPlan),
       entry(topics::kTaskAssignment), entry(topics::kTaskStatus),     entry(topics::kRobotState),
       entry(topics::kServiceStatus),  entry(topics::kRawEvent),       entry(topics::kClassifiedEvent),
-      entry(topics::kLlmRequest),     entry(topics::kLlmReply),       entry(topics::kDriverGoal),
-      entry(topics::kDriverFeedback), entry(topics::kDriverResult),   entry(topics::kDriverCancel),
-      entry(topics::kDriverState),    entry(topics::kFormationState), entry(topics::kWorldState),
-      entry(topics::kWorldCommand),   entry(topics::kWorldReply)};
+      entry(topics::kLlmRequest),     entry(topics::kLlmReply),       entry(topics::kFormationState),
+      entry(topics::kWorldState),     entry(topics::kWorldCommand),   entry(topics::kWorldReply)};
   return entries;
 }
 
@@ -103,13 +119,23 @@ const TopicEntry* find_topic(const std::string& name) {
   for (const TopicEntry& topic : all_topics()) {
     if (topic.name == name) return &topic;
   }
-  return nullptr;
+  // Driver topics, made on first use and kept (a deque: the pointers stay valid).
+  static std::mutex mutex;
+  static std::deque<TopicEntry> driver_entries;
+  std::lock_guard<std::mutex> lock(mutex);
+  for (const TopicEntry& topic : driver_entries) {
+    if (topic.name == name) return &topic;
+  }
+  auto made = driver_entry(name);
+  if (!made) return nullptr;
+  driver_entries.push_back(std::move(*made));
+  return &driver_entries.back();
 }
 
 std::string topic_names() {
   std::string names;
   for (const TopicEntry& topic : all_topics()) names += (names.empty() ? "" : ", ") + topic.name;
-  return names;
+  return names + ", comuros/driver/<robot>/{goal,feedback,result,cancel,state,agent}";
 }
 
 }  // namespace comuros::record

@@ -99,7 +99,7 @@ class Reader {
     status::StatusMask mask = status::StatusMask::liveliness_changed() << status::StatusMask::subscription_matched()
                                                                        << status::StatusMask::requested_incompatible_qos();
     if (on_deadline_missed_) {
-      request_deadline(topic.name, topic.qos, deadline.period, qos);  // throws before anything is created
+      request_deadline(topic.name.c_str(), topic.qos, deadline.period, qos);  // throws before anything is created
       mask << status::StatusMask::requested_deadline_missed();
     }
     auto& dds_topic = participant.topic(topic.name, type);

@@ -10,7 +10,7 @@ namespace comuros::dds {
 
 template <typename T>
 struct TopicDef {
-  const char* name;
+  std::string name;  // per-robot topics (topics::driver_topics) are named at run time
   QosOptions qos;
 };
 

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <chrono>
+#include <string>
 
 #include "comuros/dds/types.h"
 
@@ -46,15 +47,33 @@ inline const TopicDef<ClassifiedEvent> kClassifiedEvent{"comuros/event/classifie
 inline const TopicDef<LlmRequest> kLlmRequest{"comuros/llm/request", QosOptions::command(256)};
 inline const TopicDef<LlmReply> kLlmReply{"comuros/llm/reply", QosOptions::command(256)};
 
-// Driver interface (per robot, robot name inside each sample).
-inline const TopicDef<DriverGoal> kDriverGoal{"comuros/driver/goal", QosOptions::command(64)};
-inline const TopicDef<DriverFeedback> kDriverFeedback{"comuros/driver/feedback", QosOptions::command(16)};
-inline const TopicDef<DriverResult> kDriverResult{"comuros/driver/result", QosOptions::command(64)};
-inline const TopicDef<DriverCancel> kDriverCancel{"comuros/driver/cancel", QosOptions::command(64)};
-// A driver writes its state at least once a second and offers 2 s: a driver
-// outside this facade must offer a deadline of at most this (docs/dds.md).
+// Driver interface: one set of topics per robot, comuros/driver/<robot>/...,
+// so that an agent and its driver match only each other: with one set shared
+// by all robots every agent matched and received every driver's traffic, O(N^2)
+// for the team (docs/performance.md, "Per-robot driver topics").
+//   goal, result      agent -> driver -> agent, request/reply
+//   feedback, cancel  driver -> agent, agent -> driver
+//   state             driver -> agent: written at least once a second, offering
+//                     kDriverStateDeadline (a driver outside this facade must
+//                     offer a deadline of at most this, docs/dds.md)
+//   agent             agent -> driver: the agent's RobotState again (the same
+//                     sample it writes on kRobotState), so that a driver can tell
+//                     its agent is gone or silent without reading every robot's state
 inline constexpr std::chrono::milliseconds kDriverStateDeadline{2000};
-inline const TopicDef<DriverState> kDriverState{"comuros/driver/state", QosOptions::state().with_deadline(kDriverStateDeadline)};
+struct DriverTopics {
+  TopicDef<DriverGoal> goal;
+  TopicDef<DriverFeedback> feedback;
+  TopicDef<DriverResult> result;
+  TopicDef<DriverCancel> cancel;
+  TopicDef<DriverState> state;
+  TopicDef<RobotState> agent;
+};
+// Throws ConfigError when `robot` cannot be part of a topic name (empty, or a
+// character other than letters, digits, '_' and '-').
+DriverTopics driver_topics(const std::string& robot);
+// The robot of a per-robot driver topic's name ("comuros/driver/burger1/goal" ->
+// "burger1"), or "" when `name` is not one.
+std::string driver_topic_robot(const std::string& name);
 inline const TopicDef<FormationState> kFormationState{"comuros/formation/state", QosOptions::state()};
 
 // World simulation.

@@ -136,6 +136,7 @@ struct Scenario {
   bool humans = false;               // a person can take steps no robot can do
   std::string variant;               // "" or the name of the applied variant
 
+  std::vector<std::string> robot_names() const;           // in the config's order
   const RobotSpec* robot(const std::string& name) const;  // exact name only
   const ObjectSpec* object(const std::string& name) const;
   const TeamSpec* team(const std::string& name) const;

@@ -40,10 +40,11 @@ class DdsLlmPort : public LlmPort {
   std::chrono::milliseconds timeout_;
 };
 
-// DriverPort over comuros/driver/goal|result and comuros/driver/cancel.
+// DriverPort over the robot's comuros/driver/<robot>/goal|result and .../cancel.
 class DdsDriverPort : public DriverPort {
  public:
-  DdsDriverPort(dds::Participant& participant, const std::string& robot, const DdsAgentOptions& options);
+  DdsDriverPort(dds::Participant& participant, const std::string& robot, const topics::DriverTopics& link,
+                const DdsAgentOptions& options);
   ~DdsDriverPort() override;  // joins calls abandoned after a cancel
   PrimitiveResult execute(const DriverCall& call, const std::atomic<bool>& cancel) override;
   void cancel(const std::string& goal_id, const std::string& reason) override;
@@ -56,6 +57,8 @@ class DdsDriverPort : public DriverPort {
   bool driver_alive() const { return driver_present_.load(); }
   std::atomic<bool> driver_present_{true};  // until its DriverState says otherwise (no state yet says nothing)
   DdsAgentOptions options_;
+  std::string goal_topic_;   // for messages
+  std::string state_topic_;
   dds::Requester<DriverGoal, DriverResult> requester_;
   dds::Writer<DriverCancel> cancel_writer_;
   std::mutex abandoned_mutex_;
@@ -64,7 +67,7 @@ class DdsDriverPort : public DriverPort {
 
 class DdsOutputs : public AgentOutputs {
  public:
-  explicit DdsOutputs(dds::Participant& participant);
+  DdsOutputs(dds::Participant& participant, const topics::DriverTopics& link);
   void task_status(const TaskStatus& status) override;
   void chat(const ChatMessage& message) override;
   void robot_state(const RobotState& state) override;
@@ -74,6 +77,7 @@ class DdsOutputs : public AgentOutputs {
   dds::Writer<TaskStatus> status_writer_;
   dds::Writer<ChatMessage> chat_writer_;
   dds::Writer<RobotState> state_writer_;
+  dds::Writer<RobotState> driver_link_writer_;  // the same state, to the robot's driver only
 };
 
 class DdsAgent {
@@ -84,6 +88,7 @@ class DdsAgent {
   AgentCore& core() { return *core_; }
 
  private:
+  topics::DriverTopics link_;  // this robot's driver topics
   DdsLlmPort llm_;
   DdsDriverPort driver_;
   DdsOutputs outputs_;

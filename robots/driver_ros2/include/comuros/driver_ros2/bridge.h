@@ -1,5 +1,5 @@
 // A CoMuRoS driver for a ROS 2 differential-drive robot over plain DDS: it
-// serves comuros/driver/* for one robot and drives the robot through ROS 2's
+// serves comuros/driver/<robot>/* for one robot and drives the robot through ROS 2's
 // own topics and type names, rt/<ns>/cmd_vel (geometry_msgs::msg::dds_::Twist_)
 // out and rt/<ns>/odom (nav_msgs::msg::dds_::Odometry_) in. No ROS installation
 // is needed on either side; the ROS side is a separate participant in the ROS

@@ -38,8 +38,9 @@ struct TopicEntry {
   std::function<std::unique_ptr<TopicPublication>(dds::Participant&)> publish;
 };
 
-// In the order of topics.h.
+// In the order of topics.h, without the per-robot driver topics.
 const std::vector<TopicEntry>& all_topics();
+// Any topic of the system, a robot's driver topics included; nullptr if none.
 const TopicEntry* find_topic(const std::string& name);
 // "comuros/chat, comuros/plan, ..." for error messages.
 std::string topic_names();
