@@ -2,6 +2,7 @@
 
 #include "comuros/dds/participant_events.h"
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <mutex>
@@ -86,6 +87,9 @@ void configure_fastdds_log() {
     }
   });
 }
+
+// Participant ids tried for free ports (see Participant::Participant).
+constexpr uint32_t kPortTries = 1000;
 
 // The project's own participant settings, used when no profiles file is given.
 void apply_builtin_settings(const ParticipantOptions& options, fdds::DomainParticipantQos& qos) {
@@ -239,6 +243,15 @@ Participant::Participant(ParticipantOptions options) : options_(std::move(option
   } else {
     apply_builtin_settings(options_, qos);
   }
+  // Each participant of a host takes the ports of the first participant id
+  // whose ports are free, trying one id after another; Fast DDS gives up
+  // after 100 (`mutation_tries`), and a host's 101st participant in a domain
+  // then had no unicast locator of its own: nobody ever discovered it (the
+  // last drivers of `comuros bench scale --robots 50`, 105 participants).
+  // Enough for the 205 of a 100-robot team on one host, with or without a
+  // profiles file; the ports go past the domain's 250 (into the next
+  // domains' ranges, which a participant of those domains would then skip).
+  qos.wire_protocol().builtin.mutation_tries = std::max(qos.wire_protocol().builtin.mutation_tries, kPortTries);
   // Security is independent of who owns transports and discovery: it applies
   // with or without a profiles file.
   if (!options_.security_dir.empty()) {

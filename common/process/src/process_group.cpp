@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/prctl.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -52,6 +53,7 @@ Expected<Child> ProcessGroup::start(const ChildSpec& spec) {
   const int log_fd = ::open(child.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (log_fd < 0) return make_error(ErrorCode::kFailed, child.log.string() + ": cannot open log: " + std::strerror(errno));
   const pid_t parent = getpid();
+  const long max_fd = std::min(sysconf(_SC_OPEN_MAX), 65536L);  // before fork: sysconf is not async-signal-safe
   const pid_t pid = fork();
   if (pid < 0) {
     ::close(log_fd);
@@ -64,6 +66,13 @@ Expected<Child> ProcessGroup::start(const ChildSpec& spec) {
     if (null_fd >= 0) dup2(null_fd, STDIN_FILENO);
     dup2(log_fd, STDOUT_FILENO);
     dup2(log_fd, STDERR_FILENO);
+    // Nothing else of ours reaches the child: a parent with a DDS participant
+    // (the benches, the tests' observers) has sockets without close-on-exec,
+    // and every child held them open, so its ports stayed taken while the
+    // children ran (docs/performance.md, "Per-robot driver topics").
+    if (syscall(SYS_close_range, 3U, ~0U, 0U) != 0) {
+      for (long fd = 3; fd < max_fd; ++fd) ::close(static_cast<int>(fd));
+    }
     sigset_t none;
     sigemptyset(&none);
     sigprocmask(SIG_SETMASK, &none, nullptr);

@@ -47,13 +47,45 @@ std::string duration_xml(std::chrono::milliseconds value) {
   return "<sec>" + std::to_string(ns / 1000000000) + "</sec><nanosec>" + std::to_string(ns % 1000000000) + "</nanosec>";
 }
 
+// 4 MB socket buffers (net.core.rmem_max here), as the project's own
+// participants have: with the system's 208 KB the server's one socket dropped
+// about 2000 datagrams while a 50-robot team (105 clients) started.
+std::string buffers_xml() { return "<sendBufferSize>4194304</sendBufferSize><receiveBufferSize>4194304</receiveBufferSize>"; }
+
+// The server's own profile: its transport with those buffers (its id,
+// address and port come from the command line, which overrides the file).
+std::string server_profile() {
+  return R"(<?xml version="1.0" encoding="UTF-8"?>
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>comuros_udp_server</transport_id><type>UDPv4</type>
+        )" + buffers_xml() + R"(
+      </transport_descriptor>
+    </transport_descriptors>
+    <participant profile_name="comuros_discovery_server" is_default_profile="true">
+      <rtps>
+        <builtin><discovery_config><discoveryProtocol>SERVER</discoveryProtocol></discovery_config></builtin>
+        <userTransports><transport_id>comuros_udp_server</transport_id></userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+  </profiles>
+</dds>
+)";
+}
+
 // The same client profile as deploy/dds/discovery-server.xml, for this server.
 std::string client_profile(int port, std::chrono::milliseconds lease) {
   return R"(<?xml version="1.0" encoding="UTF-8"?>
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <transport_descriptors>
-      <transport_descriptor><transport_id>comuros_udp_ds</transport_id><type>UDPv4</type></transport_descriptor>
+      <transport_descriptor>
+        <transport_id>comuros_udp_ds</transport_id><type>UDPv4</type>
+        )" + buffers_xml() + R"(
+      </transport_descriptor>
     </transport_descriptors>
     <participant profile_name="comuros_discovery_client" is_default_profile="true">
       <rtps>
@@ -102,8 +134,14 @@ Expected<DiscoveryServer> start_discovery_server(process::ProcessGroup& group, s
     out << client_profile(server.port, lease);
     if (!out) return make_error(ErrorCode::kUnavailable, server.profile.string() + ": cannot write the discovery client profile");
   }
+  const fs::path server_file = group.log_dir() / "discovery-server.xml";
+  {
+    std::ofstream out(server_file);
+    out << server_profile();
+    if (!out) return make_error(ErrorCode::kUnavailable, server_file.string() + ": cannot write the discovery server profile");
+  }
   process::ChildSpec spec{"discovery-server", *program,
-                          {"-i", "0", "-l", "127.0.0.1", "-p", std::to_string(server.port)}, {}};
+                          {"-x", server_file.string(), "-i", "0", "-l", "127.0.0.1", "-p", std::to_string(server.port)}, {}};
   if (auto started = group.start(spec); !started) return started.error();
   return server;
 }
