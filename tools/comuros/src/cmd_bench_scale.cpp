@@ -57,13 +57,32 @@ class FirstArrivals {
           if (status.state() == TASK_IN_PROGRESS) note(in_progress_, status.robot());
         }),
         goals_(participant, robots, &topics::DriverTopics::goal,
-               [this](const DriverGoal& goal) { note(goals_at_, goal.robot()); }) {}
+               [this](const DriverGoal& goal) { note(goals_at_, goal.robot()); }),
+        // The task manager's planner reply: when the plan was made, and how
+        // long the gateway's model took (the builtin planner's share).
+        replies_(participant, topics::kLlmReply, [this](const LlmReply& reply) {
+          if (reply.header().client_id() != "task-manager") return;
+          const auto now = Clock::now();
+          std::lock_guard<std::mutex> lock(mutex_);
+          if (since_ && now > *since_ && !planned_at_) {
+            planned_at_ = now;
+            planner_s_ = reply.latency_s();
+          }
+        }) {}
 
   void start(Clock::time_point since) {
     std::lock_guard<std::mutex> lock(mutex_);
     since_ = since;
     in_progress_.clear();
     goals_at_.clear();
+    planned_at_.reset();
+    planner_s_ = 0.0;
+  }
+  // When the first planner reply after start() arrived here, and the model's own time (s).
+  std::optional<std::pair<Clock::time_point, double>> planned() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!planned_at_) return std::nullopt;
+    return std::make_pair(*planned_at_, planner_s_);
   }
   // Waits until `count` robots reported IN_PROGRESS; returns the arrivals so far either way.
   std::map<std::string, Clock::time_point> wait_in_progress(size_t count, std::chrono::milliseconds timeout) {
@@ -90,8 +109,11 @@ class FirstArrivals {
   std::condition_variable changed_;
   std::optional<Clock::time_point> since_;
   std::map<std::string, Clock::time_point> in_progress_, goals_at_;
+  std::optional<Clock::time_point> planned_at_;
+  double planner_s_ = 0.0;
   dds::Reader<TaskStatus> statuses_;
   dds::DriverTopicReaders<DriverGoal> goals_;
+  dds::Reader<LlmReply> replies_;
 };
 
 int bench_scale(int argc, char** argv) {
@@ -232,6 +254,17 @@ int bench_scale(int argc, char** argv) {
   for (const auto& [robot, at] : in_progress) in_progress_ms.push_back(ms_between(dispatch_start, at));
   for (const auto& [robot, at] : goals) goal_ms.push_back(ms_between(dispatch_start, at));
   const std::optional<ChatRecord> dispatch_answer = answer_to(dispatch->id());
+  const auto planned = arrivals.planned();
+  // Dispatch splits in two: the plan (the command to the task manager, its
+  // planning request, the model, the reply), and what the system does with
+  // it (checks, assignments, each agent's program, IN_PROGRESS back).
+  const double plan_ms = planned ? ms_between(dispatch_start, planned->first) : -1.0;
+  const double planner_model_ms = planned ? planned->second * 1000.0 : -1.0;
+  std::vector<double> after_plan;
+  if (planned) {
+    for (const auto& [robot, at] : in_progress) after_plan.push_back(ms_between(planned->first, at));
+  }
+  const bench::Summary after = bench::summarize(after_plan);
   group.stop();
 
   const bench::Summary agents = bench::summarize(agent_rss_mb), drivers = bench::summarize(driver_rss_mb),
@@ -256,6 +289,9 @@ int bench_scale(int argc, char** argv) {
                    {"all_in_progress_ms", all_in_progress ? progress.max : -1.0},
                    {"in_progress_ms", bench::to_json(progress)},
                    {"first_driver_goal_ms", bench::to_json(first_goals)},
+                   {"plan_ms", plan_ms},
+                   {"planner_model_ms", planner_model_ms},
+                   {"after_plan_all_in_progress_ms", all_in_progress && planned ? after.max : -1.0},
                    {"answer", dispatch_answer ? dispatch_answer->text.substr(0, 300) : ""}}},
                  {"targets_at_100",
                   {{"discovery_s", 10}, {"dispatch_to_all_ms", 200}, {"rss_per_agent_mb", 25}, {"idle_cpu_percent", 5}}}};
@@ -267,6 +303,8 @@ int bench_scale(int argc, char** argv) {
   table.add({"all services + robots ready", bench::fixed(all_ready_ms / 1000.0, 2) + " s", "-"});
   table.add({"dispatch to all IN_PROGRESS", all_in_progress ? bench::fixed(progress.max, 1) + " ms" : std::to_string(in_progress.size()) + "/" + std::to_string(robots) + " robots", "< 200 ms"});
   table.add({"  median robot IN_PROGRESS", bench::fixed(progress.p50, 1) + " ms", "-"});
+  table.add({"  of which the plan (model)", bench::fixed(plan_ms, 1) + " ms (" + bench::fixed(planner_model_ms, 1) + " ms)", "-"});
+  table.add({"  after the plan, all IN_PROGRESS", all_in_progress && planned ? bench::fixed(after.max, 1) + " ms" : "-", "-"});
   table.add({"  first driver goal p50/max", bench::fixed(first_goals.p50, 1) + " / " + bench::fixed(first_goals.max, 1) + " ms", "-"});
   table.add({"RSS per agent p50/max", bench::fixed(agents.p50, 1) + " / " + bench::fixed(agents.max, 1) + " MB", "< 25 MB"});
   table.add({"RSS per driver p50/max", bench::fixed(drivers.p50, 1) + " / " + bench::fixed(drivers.max, 1) + " MB", "-"});
