@@ -39,8 +39,14 @@ Expected<std::vector<double>> measure_round_trips(dds::Participant& participant,
     const auto start = Clock::now();
     if (Status written = ping.write(sample); !written) return written.error();
     std::unique_lock<std::mutex> lock(mutex);
-    if (!arrived.wait_for(lock, 2s, [&] { return last_id == id; })) {
-      return make_error(ErrorCode::kTimeout, "ping " + id + " was not echoed within 2 s");
+    // Matching is not symmetric: the echo's reader may accept our writer a
+    // moment after our writer saw it, and a (volatile) ping in between is
+    // lost. A warm-up ping is sent again; a measured one must come back.
+    for (int tries = i < 0 ? 5 : 1; !arrived.wait_for(lock, 2s, [&] { return last_id == id; });) {
+      if (--tries == 0) return make_error(ErrorCode::kTimeout, "ping " + id + " was not echoed within 2 s");
+      lock.unlock();
+      if (Status written = ping.write(sample); !written) return written.error();
+      lock.lock();
     }
     if (i >= 0) trips.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
   }
