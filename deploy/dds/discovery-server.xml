@@ -18,6 +18,13 @@
       <transport_descriptor>
         <transport_id>comuros_udp_ds</transport_id>
         <type>UDPv4</type>
+        <!-- 4 MB (Linux caps it at net.core.rmem_max / wmem_max): with the
+             system's 208 KB, discovery bursts of a large team overflow them.
+             Give the server the same (`fast-discovery-server -x FILE ...` with a
+             SERVER profile using such a transport; the scale benchmark
+             writes one, docs/performance.md). -->
+        <sendBufferSize>4194304</sendBufferSize>
+        <receiveBufferSize>4194304</receiveBufferSize>
       </transport_descriptor>
     </transport_descriptors>
     <participant profile_name="comuros_discovery_client" is_default_profile="true">
