@@ -1,5 +1,5 @@
-add_executable(test_core test_text.cpp test_args.cpp test_scenario.cpp test_env.cpp test_heap_trim.cpp test_recent_ids.cpp)
-target_link_libraries(test_core PRIVATE comuros_scenario comuros_service GTest::gtest_main)
+add_executable(test_core test_text.cpp test_args.cpp test_scenario.cpp test_env.cpp test_heap_trim.cpp test_recent_ids.cpp test_process_group.cpp)
+target_link_libraries(test_core PRIVATE comuros_scenario comuros_service comuros_process GTest::gtest_main)
 target_compile_definitions(test_core PRIVATE COMUROS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 comuros_target_defaults(test_core)
 gtest_discover_tests(test_core)
