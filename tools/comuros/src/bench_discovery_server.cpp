@@ -47,27 +47,25 @@ std::string duration_xml(std::chrono::milliseconds value) {
   return "<sec>" + std::to_string(ns / 1000000000) + "</sec><nanosec>" + std::to_string(ns % 1000000000) + "</nanosec>";
 }
 
-// 4 MB socket buffers (net.core.rmem_max here), as the project's own
-// participants have: with the system's 208 KB the server's one socket dropped
-// about 2000 datagrams while a 50-robot team (105 clients) started.
-std::string buffers_xml() { return "<sendBufferSize>4194304</sendBufferSize><receiveBufferSize>4194304</receiveBufferSize>"; }
-
-// The server's own profile: its transport with those buffers (its id,
-// address and port come from the command line, which overrides the file).
-std::string server_profile() {
+// A profiles document: one UDPv4 transport with 4 MB socket buffers
+// (net.core.rmem_max here), as the project's own participants have (with the
+// system's 208 KB the server's one socket dropped about 2000 datagrams while a
+// 50-robot team, 105 clients, started), and the default participant on it
+// with `builtin` (the discovery settings).
+std::string profiles_xml(const std::string& participant, const std::string& builtin) {
   return R"(<?xml version="1.0" encoding="UTF-8"?>
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <transport_descriptors>
       <transport_descriptor>
-        <transport_id>comuros_udp_server</transport_id><type>UDPv4</type>
-        )" + buffers_xml() + R"(
+        <transport_id>comuros_udp_ds</transport_id><type>UDPv4</type>
+        <sendBufferSize>4194304</sendBufferSize><receiveBufferSize>4194304</receiveBufferSize>
       </transport_descriptor>
     </transport_descriptors>
-    <participant profile_name="comuros_discovery_server" is_default_profile="true">
+    <participant profile_name=")" + participant + R"(" is_default_profile="true">
       <rtps>
-        <builtin><discovery_config><discoveryProtocol>SERVER</discoveryProtocol></discovery_config></builtin>
-        <userTransports><transport_id>comuros_udp_server</transport_id></userTransports>
+        <builtin>)" + builtin + R"(</builtin>
+        <userTransports><transport_id>comuros_udp_ds</transport_id></userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
       </rtps>
     </participant>
@@ -76,20 +74,15 @@ std::string server_profile() {
 )";
 }
 
+// The server's own profile (its id, address and port come from the command
+// line, which overrides the file).
+std::string server_profile() {
+  return profiles_xml("comuros_discovery_server", "<discovery_config><discoveryProtocol>SERVER</discoveryProtocol></discovery_config>");
+}
+
 // The same client profile as deploy/dds/discovery-server.xml, for this server.
 std::string client_profile(int port, std::chrono::milliseconds lease) {
-  return R"(<?xml version="1.0" encoding="UTF-8"?>
-<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
-  <profiles>
-    <transport_descriptors>
-      <transport_descriptor>
-        <transport_id>comuros_udp_ds</transport_id><type>UDPv4</type>
-        )" + buffers_xml() + R"(
-      </transport_descriptor>
-    </transport_descriptors>
-    <participant profile_name="comuros_discovery_client" is_default_profile="true">
-      <rtps>
-        <builtin>
+  return profiles_xml("comuros_discovery_client", R"(
           <discovery_config>
             <discoveryProtocol>CLIENT</discoveryProtocol>
             <discoveryServersList>
@@ -103,14 +96,7 @@ std::string client_profile(int port, std::chrono::milliseconds lease) {
             <leaseDuration>)" + duration_xml(lease) + R"(</leaseDuration>
             <leaseAnnouncement>)" + duration_xml(lease / 4) + R"(</leaseAnnouncement>
           </discovery_config>
-        </builtin>
-        <userTransports><transport_id>comuros_udp_ds</transport_id></userTransports>
-        <useBuiltinTransports>false</useBuiltinTransports>
-      </rtps>
-    </participant>
-  </profiles>
-</dds>
-)";
+        )");
 }
 
 }  // namespace
