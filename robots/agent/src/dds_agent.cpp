@@ -229,7 +229,8 @@ DdsAgent::DdsAgent(dds::Participant& participant, AgentConfig config, DdsAgentOp
   core_ = std::make_unique<AgentCore>(std::move(config), llm_, driver_, outputs_);
   // Gone (no writer left) or silent past the deadline: a killed process's
   // instances do not reliably end here, so silence is what tells.
-  auto driver_gone = [this](const DriverState&, const char* why) {
+  auto driver_gone = [this, robot](const DriverState& key, const char* why) {
+    if (key.robot() != robot) return;  // a misconfigured driver's instance, not ours
     driver_.on_driver_state(false);
     core_->on_driver_gone(why);
   };
