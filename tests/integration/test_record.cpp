@@ -19,6 +19,7 @@
 #include "comuros/ids.h"
 #include "comuros/process/process_group.h"
 #include "comuros/record/recording_file.h"
+#include "comuros/record/topic_registry.h"
 #include "comuros/testing/isolation.h"
 
 namespace comuros {
@@ -278,6 +279,22 @@ TEST_F(RecordTest, BadInputIsAClearError) {
   auto rate = run({"play", file_.string(), "--rate", "0"}, source_);
   EXPECT_EQ(rate.first, 2);
   EXPECT_NE(rate.second.find("--rate '0'"), std::string::npos) << rate.second;
+}
+
+// The driver topics are per robot: found by name, typed, and named in the
+// list an error message gives.
+TEST(TopicRegistry, FindsEachRobotsDriverTopicsByName) {
+  const record::TopicEntry* goal = record::find_topic("comuros/driver/waffle/goal");
+  ASSERT_NE(goal, nullptr);
+  EXPECT_EQ(goal->name, "comuros/driver/waffle/goal");
+  EXPECT_EQ(goal->type, "comuros::DriverGoal");
+  EXPECT_EQ(record::find_topic("comuros/driver/waffle/goal"), goal) << "made once, then kept";
+  const record::TopicEntry* agent = record::find_topic("comuros/driver/bot_007/agent");
+  ASSERT_NE(agent, nullptr);
+  EXPECT_EQ(agent->type, "comuros::RobotState");
+  EXPECT_EQ(record::find_topic("comuros/driver/goal"), nullptr) << "the shared driver topics are gone";
+  EXPECT_EQ(record::find_topic("comuros/driver/waffle/nope"), nullptr);
+  EXPECT_NE(record::topic_names().find("comuros/driver/<robot>/{goal,"), std::string::npos) << record::topic_names();
 }
 
 }  // namespace
