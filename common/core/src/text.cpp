@@ -1,5 +1,6 @@
 #include "comuros/text.h"
 
+#include <algorithm>
 #include <cctype>
 
 namespace comuros::text {
@@ -78,6 +79,12 @@ bool valid_utf8(std::string_view text) {
     i += length;
   }
   return true;
+}
+
+bool topic_safe_name(std::string_view name) {
+  return !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
+  });
 }
 
 }  // namespace comuros::text

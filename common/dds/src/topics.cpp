@@ -4,6 +4,7 @@
 #include <array>
 
 #include "comuros/errors.h"
+#include "comuros/text.h"
 
 namespace comuros::topics {
 
@@ -12,16 +13,10 @@ namespace {
 constexpr std::string_view kDriverPrefix = "comuros/driver/";
 constexpr std::array<std::string_view, 6> kDriverLeaves{"goal", "feedback", "result", "cancel", "state", "agent"};
 
-bool topic_name_safe(const std::string& robot) {
-  return !robot.empty() && std::all_of(robot.begin(), robot.end(), [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
-  });
-}
-
 }  // namespace
 
 DriverTopics driver_topics(const std::string& robot) {
-  if (!topic_name_safe(robot)) {
+  if (!text::topic_safe_name(robot)) {
     throw ConfigError("robot name '" + robot +
                       "' cannot name its driver topics (comuros/driver/<robot>/...): use letters, digits, '_' and '-' "
                       "only");
@@ -44,7 +39,7 @@ std::string driver_topic_robot(const std::string& name) {
   if (slash == std::string::npos) return "";
   const std::string robot = rest.substr(0, slash);
   const std::string leaf = rest.substr(slash + 1);
-  if (!topic_name_safe(robot)) return "";
+  if (!text::topic_safe_name(robot)) return "";
   return std::find(kDriverLeaves.begin(), kDriverLeaves.end(), leaf) != kDriverLeaves.end() ? robot : "";
 }
 

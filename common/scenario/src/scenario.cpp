@@ -1,11 +1,11 @@
 #include "comuros/scenario/scenario.h"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 
 #include "comuros/json_file.h"
 #include "comuros/paths.h"
+#include "comuros/text.h"
 
 namespace comuros::scenario {
 
@@ -155,10 +155,7 @@ Status read_robots(const json& root, const fs::path& dir, Scenario& out) {
   for (RobotSpec& robot : *config) {
     const std::string where = "scenario.robots." + robot.name;
     // A robot's name is part of its driver topics' names (comuros/driver/<robot>/...).
-    const bool name_ok = !robot.name.empty() && std::all_of(robot.name.begin(), robot.name.end(), [](char c) {
-      return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_' || c == '-';
-    });
-    if (!name_ok) return invalid(where, "a robot name may hold letters, digits, '_' and '-' only (it names topics)");
+    if (!text::topic_safe_name(robot.name)) return invalid(where, "a robot name may hold letters, digits, '_' and '-' only (it names topics)");
     if (!robots.contains(robot.name)) return invalid(where, "missing: every robot of the config needs a type");
     if (!robots[robot.name].is_object()) return invalid(where, "must be an object (type, aliases, start, watch)");
     const Fields fields{robots[robot.name], where};

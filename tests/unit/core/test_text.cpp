@@ -40,3 +40,14 @@ TEST(Text, Utf8ValidationRejectsEveryMalformedForm) {
 
 }  // namespace
 }  // namespace comuros
+
+namespace comuros::text {
+namespace {
+
+TEST(Text, TopicSafeNamesAreLettersDigitsUnderscoresAndDashes) {
+  EXPECT_TRUE(topic_safe_name("Robot-Dog_2"));
+  for (const char* bad : {"", "my robot", "a/b", "x.y", "dog*", "caf\xc3\xa9"}) EXPECT_FALSE(topic_safe_name(bad)) << bad;
+}
+
+}  // namespace
+}  // namespace comuros::text

@@ -16,5 +16,8 @@ bool starts_with(std::string_view text, std::string_view prefix);
 // not one (bad lead or continuation byte, truncated, overlong, surrogate, > U+10FFFF).
 std::size_t utf8_sequence_length(std::string_view text, std::size_t i);
 bool valid_utf8(std::string_view text);
+// One or more letters, digits, '_' and '-' (ASCII): a name that can be part of
+// a DDS topic name, a file name and a certificate subject (robot names).
+bool topic_safe_name(std::string_view name);
 
 }  // namespace comuros::text
