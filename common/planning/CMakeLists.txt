@@ -10,6 +10,7 @@ add_library(comuros_planning STATIC
   src/verbs.cpp
   src/grounding.cpp
   src/heuristic.cpp
+  src/relevance.cpp
   src/search.cpp
   src/partial_order.cpp
   src/step_builder.cpp

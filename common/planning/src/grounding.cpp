@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <tuple>
 
 #include "comuros/planning/verbs.h"
 
@@ -298,16 +299,37 @@ Problem ground(const World& world, const std::vector<PlanningGoal>& goals, const
     }
   }
 
-  // Deletes, with wildcards expanded over every fact that exists by now.
+  // Deletes, with wildcards expanded over every fact that exists by now. The
+  // facts are indexed by predicate and by each (position, argument): a team
+  // grounds O(N^2) at(R, E) facts, and a motion deletes only its own robot's.
+  std::map<std::string, std::vector<int>> by_pred;
+  std::map<std::tuple<std::string, std::size_t, std::string>, std::vector<int>> by_arg;
+  for (std::size_t f = 0; f < pb.facts.size(); ++f) {
+    const Atom& atom = pb.facts.atom(static_cast<int>(f));
+    by_pred[atom.pred].push_back(static_cast<int>(f));
+    for (std::size_t i = 0; i < atom.args.size(); ++i) by_arg[{atom.pred, i, atom.args[i]}].push_back(static_cast<int>(f));
+  }
+  static const std::vector<int> kNone;
   for (const auto& pd : pending) {
     GroundAction& ga = pb.actions[pd.action];
-    for (std::size_t f = 0; f < pb.facts.size(); ++f)
-      if (matches(*pd.pattern, ga.robot, ga.args, pb.facts.atom(static_cast<int>(f)))) {
-        int id = static_cast<int>(f);
-        if (std::find(ga.add.begin(), ga.add.end(), id) == ga.add.end() &&
-            std::find(ga.del.begin(), ga.del.end(), id) == ga.del.end())
-          ga.del.push_back(id);
-      }
+    const Pattern& pattern = *pd.pattern;
+    auto bound = std::find_if(pattern.terms.begin(), pattern.terms.end(),
+                              [](const Term& t) { return t.kind != Term::Kind::kWildcard; });
+    const std::vector<int>* candidates = &kNone;
+    if (bound != pattern.terms.end()) {
+      const std::string& value = bound->kind == Term::Kind::kSelf ? ga.robot
+                                 : bound->arg < ga.args.size()  ? ga.args[bound->arg]
+                                                                : ga.robot;
+      const auto position = static_cast<std::size_t>(bound - pattern.terms.begin());
+      if (auto it = by_arg.find({pattern.pred, position, value}); it != by_arg.end()) candidates = &it->second;
+    } else if (auto it = by_pred.find(pattern.pred); it != by_pred.end()) {
+      candidates = &it->second;
+    }
+    for (int id : *candidates)
+      if (matches(pattern, ga.robot, ga.args, pb.facts.atom(id)) &&
+          std::find(ga.add.begin(), ga.add.end(), id) == ga.add.end() &&
+          std::find(ga.del.begin(), ga.del.end(), id) == ga.del.end())
+        ga.del.push_back(id);
   }
   pb.init = State(pb.facts.size());
   for (int id : init_ids) pb.init.set(id);

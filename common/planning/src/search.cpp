@@ -5,6 +5,7 @@
 #include <unordered_map>
 
 #include "comuros/planning/heuristic.h"
+#include "comuros/planning/relevance.h"
 
 namespace comuros::planning {
 
@@ -24,7 +25,9 @@ bool goals_hold(const Problem& pb, const State& s) {
 
 SearchResult search(const Problem& pb, std::size_t node_limit) {
   SearchResult result;
-  RelaxedHeuristic heuristic(pb);
+  // Only the actions that can contribute to the goals are tried (relevance.h).
+  const std::vector<int> actions = relevant_actions(pb);
+  RelaxedHeuristic heuristic(pb, actions);
   struct Node {
     State state;
     double g;
@@ -68,8 +71,8 @@ SearchResult search(const Problem& pb, std::size_t node_limit) {
       result.node_limit_hit = true;
       return result;
     }
-    for (std::size_t a = 0; a < pb.actions.size(); ++a) {
-      const GroundAction& act = pb.actions[a];
+    for (int a : actions) {
+      const GroundAction& act = pb.actions[static_cast<std::size_t>(a)];
       if (!node.state.contains_all(act.pre)) continue;
       State next = node.state;
       for (int d : act.del) next.reset(d);
@@ -81,7 +84,7 @@ SearchResult search(const Problem& pb, std::size_t node_limit) {
       double h = heuristic.evaluate(next);
       if (h == kUnreachable) continue;
       best_g[next] = g;
-      nodes.push_back({std::move(next), g, e.node, static_cast<int>(a)});
+      nodes.push_back({std::move(next), g, e.node, a});
       ++result.generated;
       open.push({g + h, g, order++, static_cast<int>(nodes.size() - 1)});
     }

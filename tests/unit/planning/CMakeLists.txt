@@ -8,6 +8,7 @@ add_executable(test_planning
   test_verbs.cpp
   test_grounding.cpp
   test_search.cpp
+  test_relevance.cpp
   test_partial_order.cpp
   test_builtin_plan.cpp
   test_program_writer.cpp

@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <set>
 
+#include "comuros/planning/domain.h"
 #include "comuros/planning/grounding.h"
 #include "test_support.h"
 
@@ -99,6 +101,27 @@ TEST(Grounding, WildcardDeletesAreExpanded) {
   EXPECT_NE(std::find(go->del.begin(), go->del.end(), *at_green), go->del.end());
   EXPECT_NE(std::find(go->del.begin(), go->del.end(), *dog_at_waffle), go->del.end());
   EXPECT_EQ(std::find(go->del.begin(), go->del.end(), *at_bottle), go->del.end());  // add wins
+}
+
+// The deletes are found through an index of the facts; they must be exactly
+// the facts a scan of all facts matches, less the action's own adds.
+TEST(Grounding, EachDeleteIsEveryMatchingFactButTheAdds) {
+  World w = canonical_world();
+  Problem pb = ground(w, {}, {});
+  std::size_t checked = 0;
+  for (const auto& a : pb.actions) {
+    if (a.primitive == nullptr) continue;
+    std::set<int> expected;
+    for (const auto& pattern : a.primitive->del)
+      for (std::size_t f = 0; f < pb.facts.size(); ++f)
+        if (matches(pattern, a.robot, a.args, pb.facts.atom(static_cast<int>(f))) &&
+            std::find(a.add.begin(), a.add.end(), static_cast<int>(f)) == a.add.end())
+          expected.insert(static_cast<int>(f));
+    EXPECT_EQ(std::set<int>(a.del.begin(), a.del.end()), expected) << a.label();
+    EXPECT_EQ(a.del.size(), expected.size()) << a.label() << ": a fact deleted twice";
+    checked += a.primitive->del.empty() ? 0 : 1;
+  }
+  EXPECT_GT(checked, 10u);
 }
 
 TEST(Grounding, UnavailableAndFrozenRobotsDoNotAct) {

@@ -14,7 +14,9 @@ constexpr double kUnreachable = std::numeric_limits<double>::infinity();
 
 class RelaxedHeuristic {
  public:
+  // Over all actions of the problem, or over `actions` only (ids; see relevance.h).
   explicit RelaxedHeuristic(const Problem& problem);
+  RelaxedHeuristic(const Problem& problem, std::vector<int> actions);
 
   // h_add cost of every fact from `state` (kUnreachable when unreachable).
   const std::vector<double>& fact_costs(const State& state);
@@ -23,8 +25,11 @@ class RelaxedHeuristic {
 
  private:
   const Problem& pb_;
+  std::vector<int> actions_;  // the actions considered
   std::vector<double> cost_;
   std::vector<int> supporter_;
+  std::vector<int> missing_;  // per action: preconditions without a cost yet
+  std::vector<char> done_, used_, seen_;
   std::vector<std::vector<int>> consumers_;  // fact -> actions having it as precondition
   std::vector<int> no_pre_;                  // actions without preconditions
 };

@@ -19,7 +19,8 @@ struct SearchResult {
 };
 
 // A* with f = g + h_FF, ties broken towards deeper nodes; duplicate states
-// are detected by hashing. Stops after `node_limit` expansions.
+// are detected by hashing; only relevant actions are tried (relevance.h).
+// Stops after `node_limit` expansions.
 SearchResult search(const Problem& problem, std::size_t node_limit);
 
 // Whether every goal condition holds in `state`.
