@@ -57,6 +57,8 @@ find_package(fastrtps REQUIRED)
 find_package(CycloneDDS REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(JPEG REQUIRED)  # libjpeg-turbo and libpng: robots/perception/image_files.h
+find_package(PNG REQUIRED)
 find_package(CURL REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Protobuf REQUIRED)

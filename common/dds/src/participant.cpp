@@ -1,6 +1,7 @@
 #include "comuros/dds/participant.h"
 
 #include "comuros/dds/participant_events.h"
+#include "comuros/dds/first_string_filter.h"
 
 #include <algorithm>
 #include <cstdlib>
@@ -17,6 +18,7 @@
 #include <fastdds/dds/publisher/qos/PublisherQos.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
+#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
@@ -278,6 +280,13 @@ Participant::Participant(ParticipantOptions options) : options_(std::move(option
                   return guid.str();
                 }(),
                 options_.domain_id, options_.security_dir.empty() ? "" : " as identity " + options_.identity);
+  // Before any writer exists: a writer filters for a matched reader only
+  // when it knows the reader's filter class (first_string_filter.h).
+  filters_ = std::make_unique<FirstStringFilterFactory>();
+  if (participant_->register_content_filter_factory(kFirstStringFilterClass, filters_.get()) != ReturnCode_t::RETCODE_OK) {
+    factory->delete_participant(participant_);
+    throw DdsError(std::string("cannot register the DDS content filter class ") + kFirstStringFilterClass);
+  }
   fdds::PublisherQos pub_qos = participant_->get_default_publisher_qos();
   fdds::SubscriberQos sub_qos = participant_->get_default_subscriber_qos();
   if (!options_.partition.empty()) {
@@ -313,5 +322,27 @@ fdds::Topic& Participant::topic(const std::string& name, const fdds::TypeSupport
   topics_.emplace(name, topic);
   return *topic;
 }
+
+}  // namespace comuros::dds
+
+namespace comuros::dds {
+
+fdds::ContentFilteredTopic& Participant::filtered_topic(const std::string& name, const fdds::TypeSupport& type,
+                                                       const std::string& value) {
+  fdds::Topic& related = topic(name, type);
+  std::lock_guard<std::mutex> lock(topics_mutex_);
+  const auto key = std::make_pair(name, value);
+  if (auto found = filtered_topics_.find(key); found != filtered_topics_.end()) return *found->second;
+  // The name is local to this participant; readers announce the related
+  // topic's name, the expression and the parameter.
+  const std::string local_name = name + "|" + std::to_string(filtered_topics_.size());
+  fdds::ContentFilteredTopic* filtered = participant_->create_contentfilteredtopic(
+      local_name, &related, "first_string = %0", {value}, kFirstStringFilterClass);
+  if (filtered == nullptr) throw DdsError("cannot create a content-filtered topic of " + name + " for '" + value + "'");
+  filtered_topics_.emplace(key, filtered);
+  return *filtered;
+}
+
+std::uint64_t Participant::filter_evaluations() const { return filters_->evaluations(); }
 
 }  // namespace comuros::dds

@@ -61,6 +61,10 @@ void apply(const QosOptions& options, fdds::DataWriterQos& qos, std::chrono::mil
   qos.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
   // Offered by every writer; readers request none (always compatible) unless they ask (request_deadline).
   if (options.deadline.count() > 0) qos.deadline().period = to_duration(options.deadline);
+  // Readers with a first-string filter (first_string_filter.h) get only their
+  // samples, decided here; beyond this many such readers the rest filter the
+  // samples themselves. Fast DDS's default, 32, is less than a team.
+  qos.writer_resource_limits().reader_filters_allocation = eprosima::fastrtps::ResourceLimitedContainerConfig(0, 1024, 1);
   apply_memory_policy(qos);
 }
 

@@ -249,7 +249,8 @@ DdsAgent::DdsAgent(dds::Participant& participant, AgentConfig config, DdsAgentOp
                                          }});
   assignments_ = std::make_unique<dds::Reader<TaskAssignment>>(
       participant, topics::kTaskAssignment,
-      [this](const TaskAssignment& assignment) { core_->on_assignment(assignment); });
+      [this](const TaskAssignment& assignment) { core_->on_assignment(assignment); }, dds::Reader<TaskAssignment>::GoneCallback{},
+      dds::Reader<TaskAssignment>::Deadline{}, dds::Reader<TaskAssignment>::FirstStringFilter{robot});
 }
 
 DdsAgent::~DdsAgent() { stop(); }

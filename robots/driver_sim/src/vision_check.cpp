@@ -3,9 +3,9 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 #include "comuros/gateway/vision.h"
+#include "comuros/perception/image_files.h"
 
 namespace comuros::driver_sim {
 
@@ -31,11 +31,9 @@ constexpr const char* kSystem =
 
 Expected<LlmRequest> make_vision_request(const std::string& question, const cv::Mat& frame) {
   if (frame.empty()) return make_error(ErrorCode::kInvalidArgument, "the camera frame is empty");
-  std::vector<uchar> jpeg;
-  if (!cv::imencode(".jpg", frame, jpeg, {cv::IMWRITE_JPEG_QUALITY, 85})) {
-    return make_error(ErrorCode::kFailed, "could not encode the camera frame as JPEG");
-  }
-  const std::string_view bytes(reinterpret_cast<const char*>(jpeg.data()), jpeg.size());
+  auto jpeg = perception::encode_jpeg(frame, 85);
+  if (!jpeg) return make_error(jpeg.error().code, "the camera frame: " + jpeg.error().message);
+  const std::string_view bytes(reinterpret_cast<const char*>(jpeg->data()), jpeg->size());
   const json messages = json::array({{{"role", "system"}, {"content", kSystem}},
                                      gateway::vision_message(question, bytes, "image/jpeg")});
   LlmRequest request;

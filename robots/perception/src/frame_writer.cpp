@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <system_error>
 
-#include <opencv2/imgcodecs.hpp>
+#include "comuros/perception/image_files.h"
 
 namespace comuros::perception {
 
@@ -22,13 +22,13 @@ Status FrameWriter::write(const Frame& frame) {
   char name[64];
   std::snprintf(name, sizeof name, "-%06llu.png", static_cast<unsigned long long>(count_));
   const std::filesystem::path path = dir_ / (robot_ + name);
-  bool ok = false;
+  cv::Mat annotated;
   try {
-    ok = cv::imwrite(path.string(), Observer::annotate(frame));
+    annotated = Observer::annotate(frame);
   } catch (const cv::Exception& e) {
     return make_error(ErrorCode::kFailed, "cannot write frame " + path.string() + ": " + e.what());
   }
-  if (!ok) return make_error(ErrorCode::kFailed, "cannot write frame " + path.string());
+  if (Status written = write_png(path, annotated); !written) return written;
   ++count_;
   return {};
 }

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -149,10 +150,25 @@ int demo_command(int argc, char** argv) {
                participant_options.domain_id, participant_options.partition.c_str(), log_dir.c_str());
   const bool color = !args->has("no-color") && isatty(STDOUT_FILENO) != 0;
   TerminalChat terminal(stdout, color, epoch);
-  dds::Participant participant(participant_options);
-  MissionObserver observer(participant, [&](const ChatMessage& m) { terminal.print(m); });
-  dds::Writer<UserCommand> commands(participant, topics::kUserCommand);
-  dds::Writer<RawEvent> raw_events(participant, topics::kRawEvent);
+  // The demo's own DDS entities go before the system stops (below): Fast DDS
+  // 2.9.1 can abort in its lease check while every other participant leaves
+  // at once (PDP::check_remote_participant_liveliness, docs/dds.md).
+  struct DemoLink {
+    dds::Participant participant;
+    MissionObserver observer;
+    dds::Writer<UserCommand> commands;
+    dds::Writer<RawEvent> raw_events;
+    DemoLink(const dds::ParticipantOptions& options, TerminalChat& terminal)
+        : participant(options),
+          observer(participant, [&terminal](const ChatMessage& m) { terminal.print(m); }),
+          commands(participant, topics::kUserCommand),
+          raw_events(participant, topics::kRawEvent) {}
+  };
+  auto link = std::make_unique<DemoLink>(participant_options, terminal);
+  dds::Participant& participant = link->participant;
+  MissionObserver& observer = link->observer;
+  dds::Writer<UserCommand>& commands = link->commands;
+  dds::Writer<RawEvent>& raw_events = link->raw_events;
 
   Outcome outcome;
   process::ProcessGroup group(log_dir);
@@ -314,6 +330,7 @@ int demo_command(int argc, char** argv) {
     print_status("the mission is over; the web interface stays open until Ctrl-C");
     while (!interrupted) std::this_thread::sleep_for(100ms);
   }
+  link.reset();
   group.stop();
   if (args->has("report")) {
     std::ofstream out(args->get("report"));

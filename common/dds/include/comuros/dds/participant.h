@@ -12,6 +12,7 @@
 #include <vector>
 
 namespace eprosima::fastdds::dds {
+class ContentFilteredTopic;
 class DomainParticipant;
 class Publisher;
 class Subscriber;
@@ -70,6 +71,7 @@ struct ParticipantOptions {
 std::map<std::string, std::string> security_properties(const ParticipantOptions& options);
 
 class ParticipantEvents;
+class FirstStringFilterFactory;
 
 class Participant {
  public:
@@ -85,15 +87,25 @@ class Participant {
 
   // Registers the type (once) and returns the topic (created once per name).
   eprosima::fastdds::dds::Topic& topic(const std::string& name, const eprosima::fastdds::dds::TypeSupport& type);
+  // The samples of topic `name` whose first string is `value`
+  // (first_string_filter.h), created once per (name, value).
+  eprosima::fastdds::dds::ContentFilteredTopic& filtered_topic(const std::string& name,
+                                                               const eprosima::fastdds::dds::TypeSupport& type,
+                                                               const std::string& value);
+  // How many times this process's participant evaluated a first-string filter:
+  // for its writers (the matched readers' filters) and its own readers.
+  std::uint64_t filter_evaluations() const;
 
  private:
   ParticipantOptions options_;
+  std::unique_ptr<FirstStringFilterFactory> filters_;  // outlives participant_
   std::unique_ptr<ParticipantEvents> events_;  // outlives participant_ (deleted in the destructor)
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   std::mutex topics_mutex_;
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+  std::map<std::pair<std::string, std::string>, eprosima::fastdds::dds::ContentFilteredTopic*> filtered_topics_;
 };
 
 }  // namespace comuros::dds

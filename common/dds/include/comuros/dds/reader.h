@@ -20,6 +20,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <spdlog/spdlog.h>
@@ -58,14 +59,22 @@ class Reader {
     DeadlineCallback on_missed;
   };
 
+  // Only the samples whose first string (the key of a TaskAssignment, the
+  // client id of a reply) is `equals`: the writers' processes leave the others
+  // out, so they are never sent (first_string_filter.h). "" = every sample.
+  struct FirstStringFilter {
+    std::string equals;
+  };
+
   Reader(Participant& participant, const TopicDef<T>& topic, SampleCallback on_sample, GoneCallback on_gone = {},
-         Deadline deadline = {})
+         Deadline deadline = {}, FirstStringFilter filter = {})
       : Reader(participant, topic, std::move(on_sample), IdentifiedSampleCallback(), std::move(on_gone),
-               std::move(deadline)) {}
+               std::move(deadline), std::move(filter)) {}
   // The callback also gets the writer's participant (for identity checks).
   Reader(Participant& participant, const TopicDef<T>& topic, IdentifiedSampleCallback on_sample,
-         GoneCallback on_gone = {}, Deadline deadline = {})
-      : Reader(participant, topic, SampleCallback(), std::move(on_sample), std::move(on_gone), std::move(deadline)) {}
+         GoneCallback on_gone = {}, Deadline deadline = {}, FirstStringFilter filter = {})
+      : Reader(participant, topic, SampleCallback(), std::move(on_sample), std::move(on_gone), std::move(deadline),
+               std::move(filter)) {}
   ~Reader() {
     {
       std::lock_guard<std::mutex> lock(loop_mutex_);
@@ -84,7 +93,7 @@ class Reader {
 
  private:
   Reader(Participant& participant, const TopicDef<T>& topic, SampleCallback on_plain, IdentifiedSampleCallback on_identified,
-         GoneCallback on_gone, Deadline deadline)
+         GoneCallback on_gone, Deadline deadline, FirstStringFilter filter)
       : participant_(participant),
         on_plain_sample_(std::move(on_plain)),
         on_identified_sample_(std::move(on_identified)),
@@ -102,8 +111,9 @@ class Reader {
       request_deadline(topic.name.c_str(), topic.qos, deadline.period, qos);  // throws before anything is created
       mask << status::StatusMask::requested_deadline_missed();
     }
-    auto& dds_topic = participant.topic(topic.name, type);
-    reader_ = participant.subscriber().create_datareader(&dds_topic, qos, &events_, mask);
+    eprosima::fastdds::dds::TopicDescription* description = &participant.topic(topic.name, type);
+    if (!filter.equals.empty()) description = &participant.filtered_topic(topic.name, type, filter.equals);
+    reader_ = participant.subscriber().create_datareader(description, qos, &events_, mask);
     if (reader_ == nullptr) throw DdsError(std::string("cannot create a reader for topic ") + topic.name);
     std::lock_guard<std::mutex> lock(loop_mutex_);
     loop_ = std::make_unique<ReaderLoop>(*reader_, [this] { drain(); });

@@ -53,7 +53,10 @@ class Requester {
       : client_id_(std::move(client_id)),
         options_(options),
         writer_(participant, request_topic),
-        reader_(participant, reply_topic, [this](const Rep& reply) { on_reply(reply); }) {}
+        // Replies to other clients are not even sent here (first_string_filter.h);
+        // on_reply still checks, for writers that cannot filter.
+        reader_(participant, reply_topic, [this](const Rep& reply) { on_reply(reply); }, {}, {},
+                typename Reader<Rep>::FirstStringFilter{client_id_}) {}
 
   const std::string& client_id() const { return client_id_; }
 

@@ -1,4 +1,4 @@
-// Vision requests: an image (e.g. a JPEG from OpenCV's imencode) and a
+// Vision requests: an image (e.g. a JPEG from perception::encode_jpeg) and a
 // question as one OpenAI-style user message with text and image_url parts,
 // which is what the gateway forwards (OpenAI-style) or converts (Ollama).
 #pragma once
