@@ -2,6 +2,7 @@
 
 #include "comuros/dds/participant_events.h"
 #include "comuros/dds/first_string_filter.h"
+#include "comuros/dds/thread_id_cache.h"
 
 #include <algorithm>
 #include <cstdlib>
@@ -221,6 +222,7 @@ std::map<std::string, std::string> security_properties(const ParticipantOptions&
 
 Participant::Participant(ParticipantOptions options) : options_(std::move(options)) {
   configure_fastdds_log();
+  if (!thread_ids_cached()) spdlog::warn("dds: libc's syscall() was not found; thread ids are not cached (thread_id_cache.h)");
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   // Profiles apply only when loaded before the default QoS is read.
   const bool profiled = load_profiles_file(*factory);
