@@ -80,11 +80,7 @@ World team_world(int robots) {
 
 TEST(Relevance, AGoalNamingOneRobotOfATeamNeedsOnlyThatRobotsActions) {
   World w = team_world(12);
-  Clause go;
-  go.verb = Verb::kGo;
-  go.robot = "bot_3";
-  go.target = "bottle";
-  Problem pb = ground(w, {{{go}}}, {});
+  Problem pb = ground(w, {{{testing::go_to("bot_3", "bottle")}}}, {});
   const std::vector<int> relevant = relevant_actions(pb);
   ASSERT_FALSE(relevant.empty());
   EXPECT_LT(relevant.size() * 20, pb.actions.size()) << relevant.size() << " of " << pb.actions.size();
@@ -93,16 +89,7 @@ TEST(Relevance, AGoalNamingOneRobotOfATeamNeedsOnlyThatRobotsActions) {
 
 TEST(Relevance, TheHeuristicOverTheRelevantActionsIsTheHeuristicOverAll) {
   World w = team_world(6);
-  Clause go;
-  go.verb = Verb::kGo;
-  go.robot = "waffle";
-  go.target = "bottle";
-  Clause carry;
-  carry.verb = Verb::kCarry;
-  carry.robot = "robot_dog";
-  carry.object = "green_object";
-  carry.target = "(4,0)";
-  Problem pb = ground(w, {{{go}}, {{carry}}}, {});
+  Problem pb = ground(w, testing::recovery_goals(), {});
   RelaxedHeuristic all(pb);
   RelaxedHeuristic relevant(pb, relevant_actions(pb));
   EXPECT_EQ(all.evaluate(pb.init), relevant.evaluate(pb.init));

@@ -17,16 +17,7 @@ Fixture canonical() {
   auto w = load_world(testing::fixture("hardware_experiment_context.json"), true);
   if (!w) throw std::runtime_error(w.error().describe());
   apply_observations(*w);
-  Clause go;
-  go.verb = Verb::kGo;
-  go.robot = "waffle";
-  go.target = "bottle";
-  Clause carry;
-  carry.verb = Verb::kCarry;
-  carry.robot = "robot_dog";
-  carry.object = "green_object";
-  carry.target = "(4,0)";
-  return {*w, {{{go}}, {{carry}}}};
+  return {*w, testing::recovery_goals()};
 }
 
 std::vector<std::string> labels(const Problem& pb, const std::vector<int>& plan) {

@@ -10,6 +10,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "comuros/planning/command_parser.h"
+#include "comuros/planning/grounding.h"
+
 namespace comuros::planning::testing {
 
 inline nlohmann::json read_json(const std::string& path) {
@@ -42,6 +45,25 @@ inline const nlohmann::json* find_step(const nlohmann::json& plan, const std::st
   for (const auto& s : plan["steps"])
     if (s["assignees"][0] == robot && s["task"] == task) return &s;
   return nullptr;
+}
+
+inline Clause go_to(const std::string& robot, const std::string& target) {
+  Clause go;
+  go.verb = Verb::kGo;
+  go.robot = robot;
+  go.target = target;
+  return go;
+}
+
+// The canonical recovery's goals: waffle goes to the bottle, robot_dog carries
+// the green object to (4,0).
+inline std::vector<PlanningGoal> recovery_goals() {
+  Clause carry;
+  carry.verb = Verb::kCarry;
+  carry.robot = "robot_dog";
+  carry.object = "green_object";
+  carry.target = "(4,0)";
+  return {{{go_to("waffle", "bottle")}}, {{carry}}};
 }
 
 }  // namespace comuros::planning::testing
