@@ -32,17 +32,28 @@ class FirstStringFilter final : public fdds::IContentFilter {
 }  // namespace
 
 bool first_string_equals(const std::uint8_t* payload, std::uint32_t length, std::string_view value) {
-  // Encapsulation: byte 1 is 0 (CDR big endian) or 1 (CDR little endian);
-  // PL_CDR (parameter lists, for mutable types) is not used by the project's types.
+  // Encapsulation (RTPS 10.5, XTypes 7.6.3.1.2): plain CDR (0x00, 0x01) as
+  // Fast DDS writes, or XCDR2 (0x10, 0x11) as another vendor may write a final
+  // type, both with the first member right after it; XCDR2 with a delimiter
+  // (0x14, 0x15, appendable types) has a 4-byte DHEADER first. The low bit is
+  // the byte order. Parameter lists (mutable types) are not read: false.
   constexpr std::uint32_t kHeader = 4;
-  if (payload == nullptr || length < kHeader + 4 || payload[0] != 0 || payload[1] > 1) return false;
+  if (payload == nullptr || length < kHeader + 4 || payload[0] != 0) return false;
+  std::uint32_t offset = kHeader;
+  switch (payload[1] & ~1U) {
+    case 0x00:
+    case 0x10: break;
+    case 0x14: offset += 4; break;
+    default: return false;
+  }
+  if (length < offset + 4) return false;
   std::uint32_t size = 0;
-  std::memcpy(&size, payload + kHeader, 4);
-  const bool little = payload[1] == 1;
+  std::memcpy(&size, payload + offset, 4);
+  const bool little = (payload[1] & 1U) != 0;
   if (little != (std::endian::native == std::endian::little)) size = __builtin_bswap32(size);
   // The length counts the terminating NUL.
-  if (size == 0 || size - 1 != value.size() || size > length - kHeader - 4) return false;
-  return std::memcmp(payload + kHeader + 4, value.data(), value.size()) == 0;
+  if (size == 0 || size - 1 != value.size() || size > length - offset - 4) return false;
+  return std::memcmp(payload + offset + 4, value.data(), value.size()) == 0;
 }
 
 FirstStringFilterFactory::ReturnCode_t FirstStringFilterFactory::create_content_filter(const char* filter_class_name, const char*,

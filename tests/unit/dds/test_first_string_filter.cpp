@@ -95,6 +95,13 @@ TEST(FirstStringFilter, ReadsBothByteOrdersAndRefusesWhatItCannotTell) {
   std::vector<std::uint8_t> parameter_list = little;
   parameter_list[1] = 3;  // PL_CDR_LE: not a plain struct
   EXPECT_FALSE(dds::first_string_equals(parameter_list.data(), 12, "bot"));
+  std::vector<std::uint8_t> xcdr2 = little;
+  xcdr2[1] = 0x11;  // CDR2_LE, a final type as another vendor may write it
+  EXPECT_TRUE(dds::first_string_equals(xcdr2.data(), 12, "bot"));
+  // D_CDR2_LE (appendable): a DHEADER with the size of what follows, then the string.
+  std::vector<std::uint8_t> delimited = {0, 0x15, 0, 0, 8, 0, 0, 0, 4, 0, 0, 0, 'b', 'o', 't', 0};
+  EXPECT_TRUE(dds::first_string_equals(delimited.data(), 16, "bot"));
+  EXPECT_FALSE(dds::first_string_equals(delimited.data(), 11, "bot"));  // no room after the DHEADER
   std::vector<std::uint8_t> no_length = {0, 1, 0, 0, 0, 0, 0, 0};
   EXPECT_FALSE(dds::first_string_equals(no_length.data(), 8, ""));  // a CDR string has at least its NUL
   std::vector<std::uint8_t> huge = {0, 1, 0, 0, 0xff, 0xff, 0xff, 0xff, 'b', 'o', 't', 0};

@@ -7,9 +7,9 @@
 // Every topic type starts with a string (its key, its id) or with a
 // RequestHeader, whose first member is client_id: so "first string" is the
 // robot of a TaskAssignment and the client of a reply. test_first_string_filter
-// checks it for each type. The filter reads the serialized sample (CDR: a
-// 4-byte encapsulation header, then the string's uint32 length, then its
-// characters and a NUL), so it needs no type object and costs one comparison.
+// checks it for each type. The filter reads the serialized sample (CDR or
+// XCDR2: a 4-byte encapsulation header, then the string's uint32 length, then
+// its characters and a NUL), so it needs no type object and costs one comparison.
 #pragma once
 
 #include <atomic>
