@@ -325,10 +325,6 @@ fdds::Topic& Participant::topic(const std::string& name, const fdds::TypeSupport
   return *topic;
 }
 
-}  // namespace comuros::dds
-
-namespace comuros::dds {
-
 fdds::ContentFilteredTopic& Participant::filtered_topic(const std::string& name, const fdds::TypeSupport& type,
                                                        const std::string& value) {
   fdds::Topic& related = topic(name, type);
