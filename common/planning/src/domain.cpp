@@ -162,13 +162,16 @@ std::optional<Atom> instantiate(const Pattern& p, const std::string& self, const
   return a;
 }
 
+const std::string& term_value(const Term& t, const std::string& self, const std::vector<std::string>& values) {
+  return t.kind == Term::Kind::kArg && t.arg < values.size() ? values[t.arg] : self;
+}
+
 bool matches(const Pattern& p, const std::string& self, const std::vector<std::string>& values, const Atom& atom) {
   if (p.pred != atom.pred || p.terms.size() != atom.args.size()) return false;
   for (std::size_t i = 0; i < p.terms.size(); ++i) {
     const auto& t = p.terms[i];
     if (t.kind == Term::Kind::kWildcard) continue;
-    const std::string& v = t.kind == Term::Kind::kSelf ? self : (t.arg < values.size() ? values[t.arg] : self);
-    if (v != atom.args[i]) return false;
+    if (term_value(t, self, values) != atom.args[i]) return false;
   }
   return true;
 }

@@ -317,9 +317,7 @@ Problem ground(const World& world, const std::vector<PlanningGoal>& goals, const
                               [](const Term& t) { return t.kind != Term::Kind::kWildcard; });
     const std::vector<int>* candidates = &kNone;
     if (bound != pattern.terms.end()) {
-      const std::string& value = bound->kind == Term::Kind::kSelf ? ga.robot
-                                 : bound->arg < ga.args.size()  ? ga.args[bound->arg]
-                                                                : ga.robot;
+      const std::string& value = term_value(*bound, ga.robot, ga.args);
       const auto position = static_cast<std::size_t>(bound - pattern.terms.begin());
       if (auto it = by_arg.find({pattern.pred, position, value}); it != by_arg.end()) candidates = &it->second;
     } else if (auto it = by_pred.find(pattern.pred); it != by_pred.end()) {

@@ -64,6 +64,9 @@ Expected<Pattern> parse_pattern(std::string_view text, const std::vector<ArgDecl
 
 // Ground atom of a pattern for a robot and argument values; nullopt if it has a wildcard.
 std::optional<Atom> instantiate(const Pattern& p, const std::string& self, const std::vector<std::string>& values);
+// The constant a non-wildcard term stands for, as `matches` compares it: the
+// robot for self, the argument's value for an argument (self when out of range).
+const std::string& term_value(const Term& t, const std::string& self, const std::vector<std::string>& values);
 // Whether `atom` matches the pattern (wildcards match anything).
 bool matches(const Pattern& p, const std::string& self, const std::vector<std::string>& values, const Atom& atom);
 
