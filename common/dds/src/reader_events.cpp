@@ -15,6 +15,10 @@ HandleBytes handle_bytes(const eprosima::fastrtps::rtps::InstanceHandle_t& handl
   return bytes;
 }
 
+bool deadline_miss_is_false(int64_t last_received_unix_ns, int64_t now_unix_ns, std::chrono::nanoseconds period) {
+  return now_unix_ns - last_received_unix_ns < period.count() / 2;
+}
+
 std::vector<ReaderEvents::WriterEvent> ReaderEvents::take_events() {
   std::lock_guard<std::mutex> lock(mutex_);
   std::vector<WriterEvent> out;

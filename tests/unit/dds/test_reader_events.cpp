@@ -60,5 +60,19 @@ TEST(ReaderEvents, RematchWhoseChangeAnotherThreadAlreadyReadIsStillReportedBack
   EXPECT_EQ(seen[3].writer, dds::handle_bytes(writer_handle(1)));
 }
 
+// The race this guards against was seen under load: "steady" (a sample every
+// 50 ms) reported 131 ms after its first sample, with a 1000 ms deadline.
+TEST(ReaderEvents, ADeadlineMissWithinHalfAPeriodOfASampleIsFalseAndOneAfterAWholePeriodIsNot) {
+  using std::chrono::milliseconds;
+  constexpr int64_t kMs = 1000000;
+  const int64_t heard = 5000 * kMs;
+  EXPECT_TRUE(dds::deadline_miss_is_false(heard, heard + 131 * kMs, milliseconds(1000)));
+  EXPECT_TRUE(dds::deadline_miss_is_false(heard, heard + 499 * kMs, milliseconds(1000)));
+  EXPECT_FALSE(dds::deadline_miss_is_false(heard, heard + 500 * kMs, milliseconds(1000)));
+  EXPECT_FALSE(dds::deadline_miss_is_false(heard, heard + 990 * kMs, milliseconds(1000)));  // the timer a little early
+  EXPECT_FALSE(dds::deadline_miss_is_false(heard, heard + 3000 * kMs, milliseconds(1000)));  // the third repeat
+  EXPECT_TRUE(dds::deadline_miss_is_false(heard, heard + 1400 * kMs, milliseconds(3000)));
+}
+
 }  // namespace
 }  // namespace comuros

@@ -52,7 +52,9 @@ class Reader {
   // the deadline's period, and again every period while it stays silent; its
   // next sample is delivered as usual. Only for topics with a deadline
   // (QosOptions::deadline, which their writers offer); `period` 0 asks for that
-  // one, a longer one is fine, a shorter one is refused (DdsError).
+  // one, a longer one is fine, a shorter one is refused (DdsError). A miss
+  // Fast DDS reports for an instance heard from within half a period is
+  // dropped as false (deadline_miss_is_false).
   using DeadlineCallback = std::function<void(const T& key)>;
   struct Deadline {
     std::chrono::milliseconds period{0};
@@ -109,6 +111,8 @@ class Reader {
                                                                        << status::StatusMask::requested_incompatible_qos();
     if (on_deadline_missed_) {
       request_deadline(topic.name.c_str(), topic.qos, deadline.period, qos);  // throws before anything is created
+      deadline_period_ = std::chrono::seconds(qos.deadline().period.seconds) +
+                         std::chrono::nanoseconds(qos.deadline().period.nanosec);
       mask << status::StatusMask::requested_deadline_missed();
     }
     eprosima::fastdds::dds::TopicDescription* description = &participant.topic(topic.name, type);
@@ -128,10 +132,19 @@ class Reader {
     if (loop_) loop_->nudge();
   }
 
+  // After the samples were taken: an instance whose sample is in hand is not silent.
   void handle_deadline_misses() {
+    const int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                            std::chrono::system_clock::now().time_since_epoch())
+                            .count();
     for (const HandleBytes& instance : events_.take_deadline_misses()) {
       if (const auto last = last_of_.find(instance); last != last_of_.end()) {
-        on_deadline_missed_(last->second);
+        if (deadline_miss_is_false(last->second.received_unix_ns, now, deadline_period_)) {
+          spdlog::debug("{}: ignoring a deadline miss of an instance heard from {} ms ago", topic_,
+                        (now - last->second.received_unix_ns) / 1000000);
+          continue;
+        }
+        on_deadline_missed_(last->second.sample);
         continue;
       }
       T key;  // not seen by this reader since its writers were lost: ask the middleware
@@ -155,7 +168,7 @@ class Reader {
       for (const HandleBytes& instance : writers_.writer_lost(event.writer)) {
         const auto last = last_of_.find(instance);
         if (last == last_of_.end()) continue;
-        const T key = last->second;
+        const T key = last->second.sample;
         last_of_.erase(last);
         if (on_gone_) on_gone_(key, InstanceGone::kNoWriters);
       }
@@ -178,7 +191,6 @@ class Reader {
 
   void drain() {
     handle_writer_events();
-    if (on_deadline_missed_) handle_deadline_misses();
     T sample;
     eprosima::fastdds::dds::SampleInfo info;
     while (reader_->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
@@ -206,7 +218,7 @@ class Reader {
           }
         }
         if (on_gone_) writers_.wrote(instance, writer);
-        if (on_gone_ || on_deadline_missed_) last_of_[instance] = sample;
+        if (on_gone_ || on_deadline_missed_) last_of_[instance] = {sample, unix_ns(info.reception_timestamp)};
         if (on_plain_sample_) on_plain_sample_(sample);
         if (on_identified_sample_) {
           WriterPrefix participant{};
@@ -225,6 +237,7 @@ class Reader {
         }
       }
     }
+    if (on_deadline_missed_) handle_deadline_misses();
   }
 
   Participant& participant_;
@@ -234,7 +247,12 @@ class Reader {
   DeadlineCallback on_deadline_missed_;
   // Only touched on the loop's thread.
   InstanceWriters writers_;
-  std::map<HandleBytes, T> last_of_;  // instance -> its last sample (the key for on_gone_ and on_deadline_missed_)
+  struct LastSample {
+    T sample;                  // the key for on_gone_ and on_deadline_missed_
+    int64_t received_unix_ns;  // tells a false deadline miss (deadline_miss_is_false)
+  };
+  std::map<HandleBytes, LastSample> last_of_;  // instance -> its last sample
+  std::chrono::nanoseconds deadline_period_{0};
   std::map<HandleBytes, int64_t> dead_writers_;  // lost and not back yet -> when lost (unix ns)
   std::set<HandleBytes> stale_reported_;          // lost writers whose dropped samples were logged
   std::string topic_;

@@ -12,6 +12,7 @@
 // looked like no change and a writer stayed "lost" for good.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <mutex>
@@ -64,5 +65,14 @@ class ReaderEvents : public eprosima::fastdds::dds::DataReaderListener {
 };
 
 HandleBytes handle_bytes(const eprosima::fastrtps::rtps::InstanceHandle_t& handle);
+
+// Whether a deadline miss Fast DDS reported is false: the instance's last
+// sample came less than half a period before. Fast DDS 2.9 can fire the
+// reader's deadline timer for an instance that just got its first sample
+// (the timer armed at the reader's creation races the reschedule), which
+// would tell a user "robot silent" about one that publishes at 20 Hz. A real
+// miss comes after a whole period of silence (repeats after whole periods),
+// so half a period leaves room for timer jitter either way.
+bool deadline_miss_is_false(int64_t last_received_unix_ns, int64_t now_unix_ns, std::chrono::nanoseconds period);
 
 }  // namespace comuros::dds
