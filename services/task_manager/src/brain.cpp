@@ -771,11 +771,19 @@ void Brain::note_goals_waiting_for_robots(const ProposedPlan& plan, const std::s
   }
 }
 
+// Every ready step is journaled first and the journal synced once, then the
+// assignments go out: one fdatasync for a dispatch, not one per step (a
+// dispatch to 50 robots waited on 50 of them). A crash between the sync and
+// the sends loses nothing: recovery re-sends dispatched work.
 bool Brain::dispatch_ready(std::vector<std::string>& human_calls) {
-  bool changed = false;
+  std::vector<std::string> dispatched;
   for (const std::string& id : mission_.ready_steps()) {
-    if (!record(dispatched_record(id))) return changed;
-    changed = true;
+    if (!record(dispatched_record(id))) break;
+    dispatched.push_back(id);
+  }
+  if (dispatched.empty()) return false;
+  make_durable();
+  for (const std::string& id : dispatched) {
     const Step* step = mission_.step(id);
     if (step->kind == STEP_HUMAN) {
       human_calls.push_back(step->id);
@@ -783,7 +791,7 @@ bool Brain::dispatch_ready(std::vector<std::string>& human_calls) {
     }
     for (const std::string& robot : step->assignees) send(*step, robot);
   }
-  return changed;
+  return true;
 }
 
 void Brain::call_humans(const std::vector<std::string>& step_ids) {

@@ -672,5 +672,50 @@ TEST(BrainDurability, NothingLeavesTheTaskManagerBeforeItsRecordsAreOnDisk) {
   fs::remove(path);
 }
 
+// The steps of one dispatch are journaled together and synced once, then all
+// sent: a dispatch to N robots must not wait on N fdatasyncs.
+struct SyncCountingPorts : ScriptedPorts {
+  const Journal* journal = nullptr;
+  std::vector<int64_t> syncs_at_assign;
+  void assign(const TaskAssignment& a) override {
+    syncs_at_assign.push_back(static_cast<int64_t>(journal->syncs()));
+    EXPECT_FALSE(journal->unsynced()) << a.robot() << "'s assignment left before its record was on disk";
+    ScriptedPorts::assign(a);
+  }
+};
+
+TEST(BrainDurability, TheStepsOfOneDispatchAreSyncedOnceAndThenAllSent) {
+  const fs::path path = fs::temp_directory_path() / ("comuros-brain-dispatch-sync-" + std::to_string(getpid()));
+  fs::remove(path);
+  {
+    auto journal = Journal::open(path, JournalSync::kBeforeEffects);
+    ASSERT_TRUE(journal) << journal.error().message;
+    SyncCountingPorts ports;
+    ports.journal = journal->get();
+    Brain brain(testing::hardware(), BrainOptions{}, **journal, ports);
+    brain.recover();
+    for (const auto& spec : testing::hardware().robots) {
+      RobotState state;
+      state.robot(spec.name);
+      state.type(spec.type);
+      state.mode("idle");
+      state.available(true);
+      brain.on_robot_state(state);
+    }
+    ports.replies.push_back(plan_json("new1", "independent",
+                                      {step_json("s1", "task", {"robot_dog"}, "sit", {}, "new1"),
+                                       step_json("s2", "task", {"waffle"}, "go to the bottle", {}, "new1")}));
+    UserCommand command;
+    command.id("c1");
+    command.kind(COMMAND_SAY);
+    command.source("user");
+    command.text("dog sit, waffle to the bottle");
+    brain.on_command(command);
+    ASSERT_EQ(ports.syncs_at_assign.size(), 2u) << ports.chat_dump();
+    EXPECT_EQ(ports.syncs_at_assign.front(), ports.syncs_at_assign.back()) << "a sync between two assignments";
+  }
+  fs::remove(path);
+}
+
 }  // namespace
 }  // namespace comuros::task_manager

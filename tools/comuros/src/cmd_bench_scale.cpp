@@ -49,13 +49,17 @@ int fail(const std::string& message, const process::ProcessGroup& group) {
   return bench_failure("scale", message, group.log_dir().string());
 }
 
-// First IN_PROGRESS status and first driver goal per robot after a moment.
+// First assignment, IN_PROGRESS status and driver goal per robot after a
+// moment (an agent reports IN_PROGRESS as soon as it takes an assignment, so
+// the two tell the task manager's share from the agents').
 class FirstArrivals {
  public:
   FirstArrivals(dds::Participant& participant, const std::vector<std::string>& robots)
       : statuses_(participant, topics::kTaskStatus, [this](const TaskStatus& status) {
           if (status.state() == TASK_IN_PROGRESS) note(in_progress_, status.robot());
         }),
+        assignments_(participant, topics::kTaskAssignment,
+                     [this](const TaskAssignment& assignment) { note(assigned_, assignment.robot()); }),
         goals_(participant, robots, &topics::DriverTopics::goal,
                [this](const DriverGoal& goal) { note(goals_at_, goal.robot()); }),
         // The task manager's planner reply: when the plan was made, and how
@@ -74,6 +78,7 @@ class FirstArrivals {
     std::lock_guard<std::mutex> lock(mutex_);
     since_ = since;
     in_progress_.clear();
+    assigned_.clear();
     goals_at_.clear();
     planned_at_.reset();
     planner_s_ = 0.0;
@@ -94,6 +99,10 @@ class FirstArrivals {
     std::lock_guard<std::mutex> lock(mutex_);
     return goals_at_;
   }
+  std::map<std::string, Clock::time_point> assignments() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return assigned_;
+  }
 
  private:
   void note(std::map<std::string, Clock::time_point>& first, const std::string& robot) {
@@ -108,13 +117,46 @@ class FirstArrivals {
   std::mutex mutex_;
   std::condition_variable changed_;
   std::optional<Clock::time_point> since_;
-  std::map<std::string, Clock::time_point> in_progress_, goals_at_;
+  std::map<std::string, Clock::time_point> in_progress_, assigned_, goals_at_;
   std::optional<Clock::time_point> planned_at_;
   double planner_s_ = 0.0;
   dds::Reader<TaskStatus> statuses_;
+  dds::Reader<TaskAssignment> assignments_;
   dds::DriverTopicReaders<DriverGoal> goals_;
   dds::Reader<LlmReply> replies_;
 };
+
+// Agents and drivers are counted together, each service on its own.
+std::string child_kind(const std::string& name) {
+  if (name.rfind("robot-agent/", 0) == 0) return "agents";
+  if (name.rfind("driver-sim/", 0) == 0) return "drivers";
+  return name;
+}
+
+std::map<pid_t, double> cpu_seconds_now(const process::ProcessGroup& group) {
+  std::map<pid_t, double> used;
+  for (const process::Child& child : group.children()) used[child.pid] = bench::cpu_seconds(child.pid).value_or(0.0);
+  return used;
+}
+
+// The children's CPU since `before` (cpu_seconds_now) over `window_s`, in %
+// of one core: all of it, and by child_kind.
+struct CpuUse {
+  double percent = 0.0;
+  std::map<std::string, double> percent_by_kind;
+};
+CpuUse cpu_since(const process::ProcessGroup& group, const std::map<pid_t, double>& before, double window_s) {
+  CpuUse use;
+  const double window = std::max(window_s, 1e-3);
+  for (const process::Child& child : group.children()) {
+    const auto at_start = before.find(child.pid);
+    const double start = at_start != before.end() ? at_start->second : 0.0;
+    const double percent = 100.0 * (bench::cpu_seconds(child.pid).value_or(start) - start) / window;
+    use.percent += percent;
+    use.percent_by_kind[child_kind(child.name)] += percent;
+  }
+  return use;
+}
 
 int bench_scale(int argc, char** argv) {
   auto args = service::Args::parse(argc, argv,
@@ -214,45 +256,40 @@ int bench_scale(int argc, char** argv) {
 
   // Idle: nothing to do; every child's CPU over the window, and memory.
   std::this_thread::sleep_for(2s);  // let start-up work (discovery bursts) end
-  std::map<pid_t, double> cpu_before;
-  for (const process::Child& child : group.children()) cpu_before[child.pid] = bench::cpu_seconds(child.pid).value_or(0.0);
+  const auto idle_cpu_before = cpu_seconds_now(group);
   const auto idle_start = Clock::now();
   std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int64_t>(idle_s * 1000)));
   const double idle_window_s = ms_between(idle_start, Clock::now()) / 1000.0;
-  double idle_cpu_s = 0.0;
+  const CpuUse idle_cpu = cpu_since(group, idle_cpu_before, idle_window_s);
   std::vector<double> agent_rss_mb, driver_rss_mb;
   json services_rss = json::object();
-  std::map<std::string, double> idle_cpu_by_kind;  // % of one core: agents, drivers, each service
   for (const process::Child& child : group.children()) {
-    const double used = bench::cpu_seconds(child.pid).value_or(cpu_before[child.pid]) - cpu_before[child.pid];
-    idle_cpu_s += used;
     const double mb = static_cast<double>(bench::rss_kb(child.pid).value_or(0)) / 1024.0;
-    std::string kind = child.name;
-    if (child.name.rfind("robot-agent/", 0) == 0) {
-      agent_rss_mb.push_back(mb);
-      kind = "agents";
-    } else if (child.name.rfind("driver-sim/", 0) == 0) {
-      driver_rss_mb.push_back(mb);
-      kind = "drivers";
-    } else {
-      services_rss[child.name] = mb;
-    }
-    idle_cpu_by_kind[kind] += 100.0 * used / std::max(idle_window_s, 1e-3);
+    const std::string kind = child_kind(child.name);
+    if (kind == "agents") agent_rss_mb.push_back(mb);
+    else if (kind == "drivers") driver_rss_mb.push_back(mb);
+    else services_rss[child.name] = mb;
   }
-  const double idle_cpu_percent = 100.0 * idle_cpu_s / idle_window_s;
 
   // Dispatch to all: one command, one clause per robot.
   std::string text;
   for (const scenario::RobotSpec& robot : scenario->robots) text += (text.empty() ? "" : "; ") + robot.name + " go to dock_1";
   arrivals.start(Clock::now());
+  const auto dispatch_cpu_before = cpu_seconds_now(group);
   const auto dispatch_start = Clock::now();
   auto dispatch = send(text);
   if (!dispatch) return fail(dispatch.error().message, group);
   const auto in_progress = arrivals.wait_in_progress(static_cast<size_t>(robots), timeout);
+  // How busy the machine was meanwhile: a dispatch slower than its CPU over
+  // two cores waits on something; one close to it is compute-bound.
+  const double dispatch_window_s = ms_between(dispatch_start, Clock::now()) / 1000.0;
+  const CpuUse dispatch_cpu = cpu_since(group, dispatch_cpu_before, dispatch_window_s);
   const auto goals = arrivals.goals();
-  std::vector<double> in_progress_ms, goal_ms;
+  const auto assignments = arrivals.assignments();
+  std::vector<double> in_progress_ms, goal_ms, assigned_ms;
   for (const auto& [robot, at] : in_progress) in_progress_ms.push_back(ms_between(dispatch_start, at));
   for (const auto& [robot, at] : goals) goal_ms.push_back(ms_between(dispatch_start, at));
+  for (const auto& [robot, at] : assignments) assigned_ms.push_back(ms_between(dispatch_start, at));
   const std::optional<ChatRecord> dispatch_answer = answer_to(dispatch->id());
   const auto planned = arrivals.planned();
   // Dispatch splits in two: the plan (the command to the task manager, its
@@ -260,11 +297,17 @@ int bench_scale(int argc, char** argv) {
   // it (checks, assignments, each agent's program, IN_PROGRESS back).
   const double plan_ms = planned ? ms_between(dispatch_start, planned->first) : -1.0;
   const double planner_model_ms = planned ? planned->second * 1000.0 : -1.0;
-  std::vector<double> after_plan;
+  std::vector<double> after_plan, assignment_to_in_progress;
   if (planned) {
     for (const auto& [robot, at] : in_progress) after_plan.push_back(ms_between(planned->first, at));
   }
-  const bench::Summary after = bench::summarize(after_plan);
+  for (const auto& [robot, at] : in_progress) {
+    if (const auto assigned = assignments.find(robot); assigned != assignments.end()) {
+      assignment_to_in_progress.push_back(ms_between(assigned->second, at));
+    }
+  }
+  const bench::Summary after = bench::summarize(after_plan), assigned = bench::summarize(assigned_ms),
+                       agent_reaction = bench::summarize(assignment_to_in_progress);
   group.stop();
 
   const bench::Summary agents = bench::summarize(agent_rss_mb), drivers = bench::summarize(driver_rss_mb),
@@ -281,7 +324,7 @@ int bench_scale(int argc, char** argv) {
                   {{"task_manager_sees_all_ms", tm_sees_all_ms},
                    {"task_manager_gave_up_waiting", !tm_missing.empty()},
                    {"all_ready_ms", all_ready_ms}}},
-                 {"idle", {{"window_s", idle_window_s}, {"cpu_percent_of_one_core", idle_cpu_percent}, {"cpu_percent_by_kind", idle_cpu_by_kind}}},
+                 {"idle", {{"window_s", idle_window_s}, {"cpu_percent_of_one_core", idle_cpu.percent}, {"cpu_percent_by_kind", idle_cpu.percent_by_kind}}},
                  {"rss_mb", {{"agent", bench::to_json(agents)}, {"driver", bench::to_json(drivers)}, {"services", services_rss}}},
                  {"dispatch_to_all",
                   {{"robots_in_progress", in_progress.size()},
@@ -289,6 +332,11 @@ int bench_scale(int argc, char** argv) {
                    {"all_in_progress_ms", all_in_progress ? progress.max : -1.0},
                    {"in_progress_ms", bench::to_json(progress)},
                    {"first_driver_goal_ms", bench::to_json(first_goals)},
+                   {"assignment_seen_ms", bench::to_json(assigned)},
+                   {"assignment_to_in_progress_ms", bench::to_json(agent_reaction)},
+                   {"window_s", dispatch_window_s},
+                   {"cpu_percent_of_one_core", dispatch_cpu.percent},
+                   {"cpu_percent_by_kind", dispatch_cpu.percent_by_kind},
                    {"plan_ms", plan_ms},
                    {"planner_model_ms", planner_model_ms},
                    {"after_plan_all_in_progress_ms", all_in_progress && planned ? after.max : -1.0},
@@ -305,11 +353,17 @@ int bench_scale(int argc, char** argv) {
   table.add({"  median robot IN_PROGRESS", bench::fixed(progress.p50, 1) + " ms", "-"});
   table.add({"  of which the plan (model)", bench::fixed(plan_ms, 1) + " ms (" + bench::fixed(planner_model_ms, 1) + " ms)", "-"});
   table.add({"  after the plan, all IN_PROGRESS", all_in_progress && planned ? bench::fixed(after.max, 1) + " ms" : "-", "-"});
+  table.add({"  assignments seen p50/max", bench::fixed(assigned.p50, 1) + " / " + bench::fixed(assigned.max, 1) + " ms", "-"});
+  table.add({"  assignment -> IN_PROGRESS p50/max", bench::fixed(agent_reaction.p50, 1) + " / " + bench::fixed(agent_reaction.max, 1) + " ms", "-"});
+  table.add({"  CPU meanwhile", bench::fixed(dispatch_cpu.percent, 0) + " % of one core", "-"});
+  for (const auto& [kind, percent] : dispatch_cpu.percent_by_kind) {
+    if (percent >= 1.0) table.add({"    " + kind, bench::fixed(percent, 0) + " %", "-"});
+  }
   table.add({"  first driver goal p50/max", bench::fixed(first_goals.p50, 1) + " / " + bench::fixed(first_goals.max, 1) + " ms", "-"});
   table.add({"RSS per agent p50/max", bench::fixed(agents.p50, 1) + " / " + bench::fixed(agents.max, 1) + " MB", "< 25 MB"});
   table.add({"RSS per driver p50/max", bench::fixed(drivers.p50, 1) + " / " + bench::fixed(drivers.max, 1) + " MB", "-"});
-  table.add({"idle CPU, whole system", bench::fixed(idle_cpu_percent, 1) + " % of one core", "< 5 %"});
-  for (const auto& [kind, percent] : idle_cpu_by_kind) table.add({"  idle CPU " + kind, bench::fixed(percent, 1) + " %", "-"});
+  table.add({"idle CPU, whole system", bench::fixed(idle_cpu.percent, 1) + " % of one core", "< 5 %"});
+  for (const auto& [kind, percent] : idle_cpu.percent_by_kind) table.add({"  idle CPU " + kind, bench::fixed(percent, 1) + " %", "-"});
   const std::string discovery = std::string(discovery_server ? "discovery server" : "multicast discovery") + ", lease " +
                                 std::to_string(options.lease.count()) + " ms";
   const std::string out = "scale, " + std::to_string(robots) + " robots, builtin model, " + discovery + "; " +
