@@ -52,6 +52,13 @@ void bindings(const PrimitiveSchema& prim, const Constants& k, const std::string
   }
 }
 
+// Whether `only` has a call of `primitive` by `robot` (its first such key is
+// the first not less than the one with no arguments).
+bool calls_of(const std::set<ActionKey>& only, const std::string& robot, const std::string& primitive) {
+  const auto first = only.lower_bound(ActionKey{robot, primitive, {}});
+  return first != only.end() && first->robot == robot && first->primitive == primitive;
+}
+
 }  // namespace
 
 std::string GroundAction::label() const {
@@ -164,10 +171,12 @@ Problem ground(const World& world, const std::vector<PlanningGoal>& goals, const
   for (const auto& r : world.robots) {
     if (!r.available || options.frozen.count(r.name) > 0) continue;
     for (const auto& prim : r.primitives) {
+      if (options.only && !calls_of(*options.only, r.name, prim.name)) continue;
       std::vector<std::vector<std::string>> all;
       std::vector<std::string> cur;
       bindings(prim, k, r.name, cur, all);
       for (const auto& values : all) {
+        if (options.only && options.only->count(ActionKey{r.name, prim.name, values}) == 0) continue;
         // Preconditions: statics are checked now, fluent disjunctions split the action.
         std::vector<std::vector<Atom>> variants(1);
         bool possible = true;

@@ -50,8 +50,9 @@ std::vector<std::size_t> order_of(const std::vector<CheckStep>& steps) {
 
 class Simulator {
  public:
-  Simulator(const World& world, const std::vector<PlanningGoal>& goals)
-      : world_(world), problem_(ground(world, goals, {})), state_(problem_.init) {}
+  // `calls`: every call the steps will run (only those are grounded).
+  Simulator(const World& world, const std::vector<PlanningGoal>& goals, std::set<ActionKey> calls)
+      : world_(world), problem_(ground(world, goals, only(std::move(calls)))), state_(problem_.init) {}
 
   // Runs one call; "" when it worked, else why not.
   // `applied` is false when the call does not exist at all (its effects are unknown).
@@ -174,6 +175,12 @@ class Simulator {
     return "needs " + fact.str() + ", which does not hold then";
   }
 
+  static GroundingOptions only(std::set<ActionKey> calls) {
+    GroundingOptions options;
+    options.only = std::move(calls);
+    return options;
+  }
+
   const World& world_;
   Problem problem_;
   State state_;
@@ -201,7 +208,18 @@ std::vector<StepCheck> simulate_steps(World world, const std::vector<CheckStep>&
     if (parsed[i].clauses.empty() && parsed[i].problem.empty()) parsed[i].problem = "no action in the text";
     if (parsed[i].problem.empty()) goals.push_back({parsed[i].clauses});
   }
-  Simulator simulator(world, goals);
+  std::set<ActionKey> calls;  // what the steps below can run
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    if (!parsed[i].problem.empty() || steps[i].assignees.size() != 1) continue;
+    const RobotInfo* robot = world.robot(steps[i].assignees.front());
+    if (robot == nullptr) continue;
+    for (const Clause& clause : parsed[i].clauses) {
+      if (auto call = call_for_clause(clause, robot->name, robot->primitives)) {
+        calls.insert({robot->name, call->primitive->name, call->values});
+      }
+    }
+  }
+  Simulator simulator(world, goals, std::move(calls));
 
   std::vector<StepCheck> out(steps.size());
   bool uncertain = false;

@@ -327,7 +327,7 @@ json plan_world(World world, PlanStats* stats) {
   auto run = [&](const std::vector<std::size_t>& which, const std::set<std::string>& frz) {
     std::vector<PlanningGoal> pg;
     for (auto i : which) pg.push_back({goals[i].clauses});
-    Attempt a{ground(world, pg, {frz, use_humans}), {}};
+    Attempt a{ground(world, pg, {frz, use_humans, std::nullopt}), {}};
     // Ordered goals are reached one after another (each search keeps the
     // earlier ones), then the rest jointly; otherwise all jointly.
     std::vector<std::size_t> sequence;
@@ -370,7 +370,7 @@ json plan_world(World world, PlanStats* stats) {
     auto which = feasible();
     std::vector<PlanningGoal> pg;
     for (auto i : which) pg.push_back({goals[i].clauses});
-    Problem pb = ground(world, pg, {frozen, use_humans});
+    Problem pb = ground(world, pg, {frozen, use_humans, std::nullopt});
     RelaxedHeuristic h(pb);
     std::vector<double> costs = h.fact_costs(pb.init);
     bool all = true;

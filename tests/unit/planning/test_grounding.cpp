@@ -127,11 +127,51 @@ TEST(Grounding, EachDeleteIsEveryMatchingFactButTheAdds) {
 TEST(Grounding, UnavailableAndFrozenRobotsDoNotAct) {
   World w = canonical_world();
   w.robots[2].available = false;
-  Problem pb = ground(w, {}, {{"waffle"}});
+  Problem pb = ground(w, {}, {{"waffle"}, false, std::nullopt});
   for (const auto& a : pb.actions) {
     EXPECT_NE(a.robot, "burger");
     EXPECT_NE(a.robot, "waffle");
   }
+}
+
+// The same actions as in the whole problem, with the same conditions and
+// effects (as atoms: fact ids depend on what else was grounded).
+TEST(Grounding, OnlyTheGivenCallsAreGroundedAndEachAsInTheWholeProblem) {
+  World w = canonical_world();
+  const Problem whole = ground(w, {}, {});
+  GroundingOptions options;
+  options.only = std::set<ActionKey>{{"waffle", "go_to", {"green_object"}}, {"robot_dog", "sit", {}},
+                                     {"waffle", "pick", {"green_object"}}};
+  const Problem part = ground(w, {}, options);
+  auto atoms = [](const Problem& pb, const std::vector<int>& ids) {
+    std::set<std::string> out;
+    for (int f : ids) out.insert(pb.facts.atom(f).str());
+    return out;
+  };
+  std::set<std::string> labels;
+  for (const GroundAction& action : part.actions) {
+    labels.insert(action.label());
+    const GroundAction* same = find_action(whole, action.label());
+    ASSERT_NE(same, nullptr) << action.label();
+    EXPECT_EQ(atoms(part, action.pre), atoms(whole, same->pre)) << action.label();
+    EXPECT_EQ(atoms(part, action.add), atoms(whole, same->add)) << action.label();
+    // A delete of the whole problem that is missing here is of a fact no
+    // action here adds and that does not hold at the start.
+    const std::set<std::string> deleted_here = atoms(part, action.del);
+    for (int f : same->del) {
+      const Atom& deleted = whole.facts.atom(f);
+      if (deleted_here.count(deleted.str()) > 0) continue;
+      EXPECT_FALSE(part.facts.find(deleted).has_value()) << action.label() << " keeps " << deleted.str();
+    }
+  }
+  EXPECT_EQ(labels, (std::set<std::string>{"go_to(waffle, green_object)", "sit(robot_dog)", "pick(waffle, green_object)"}));
+  auto initial = [](const Problem& pb) {
+    std::set<std::string> out;
+    for (std::size_t f = 0; f < pb.facts.size(); ++f)
+      if (pb.init.test(static_cast<int>(f))) out.insert(pb.facts.atom(static_cast<int>(f)).str());
+    return out;
+  };
+  EXPECT_EQ(initial(part), initial(whole));
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 // a place), holding(R,O), hand_empty(R), standing(R)/sitting(R).
 #pragma once
 
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -66,9 +67,20 @@ struct Problem {
   std::set<std::string> fluent_preds;
 };
 
+// One call of a primitive: who, which, with what.
+struct ActionKey {
+  std::string robot;
+  std::string primitive;
+  std::vector<std::string> args;
+  auto operator<=>(const ActionKey&) const = default;
+};
+
 struct GroundingOptions {
   std::set<std::string> frozen;  // robots that may not act
   bool human = false;            // add the person's actions for the goal facts
+  // When set, only these calls are grounded: checking given steps needs their
+  // calls, not every action of the team (N robots ground O(N^2) motions).
+  std::optional<std::set<ActionKey>> only;
 };
 
 Problem ground(const World& world, const std::vector<PlanningGoal>& goals, const GroundingOptions& options);
