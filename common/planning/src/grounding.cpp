@@ -334,9 +334,15 @@ Problem ground(const World& world, const std::vector<PlanningGoal>& goals, const
     }
     for (int id : *candidates)
       if (matches(pattern, ga.robot, ga.args, pb.facts.atom(id)) &&
-          std::find(ga.add.begin(), ga.add.end(), id) == ga.add.end() &&
-          std::find(ga.del.begin(), ga.del.end(), id) == ga.del.end())
+          std::find(ga.add.begin(), ga.add.end(), id) == ga.add.end())
         ga.del.push_back(id);
+  }
+  // Two delete patterns of one action can match the same fact: once is enough.
+  // (Sorting beats a search of the growing list per fact: a motion deletes
+  // at(robot, *) for every entity.)
+  for (GroundAction& ga : pb.actions) {
+    std::sort(ga.del.begin(), ga.del.end());
+    ga.del.erase(std::unique(ga.del.begin(), ga.del.end()), ga.del.end());
   }
   pb.init = State(pb.facts.size());
   for (int id : init_ids) pb.init.set(id);

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <set>
+#include <unordered_map>
+#include <vector>
 
 namespace comuros::planning {
 
@@ -11,10 +13,6 @@ PartialOrder deorder(const Problem& pb, const std::vector<int>& plan) {
   auto adds = [&](int pos, int f) {
     const auto& a = act(pos).add;
     return std::find(a.begin(), a.end(), f) != a.end();
-  };
-  auto dels = [&](int pos, int f) {
-    const auto& d = act(pos).del;
-    return std::find(d.begin(), d.end(), f) != d.end();
   };
   auto achiever = [&](int f, int before) {
     for (int j = before - 1; j >= 0; --j)
@@ -46,13 +44,22 @@ PartialOrder deorder(const Problem& pb, const std::vector<int>& plan) {
         }
 
   for (const auto& l : po.links) order(l.from, l.to);
-  // Threats: a deleter of a linked fact goes before the achiever or after the consumer.
-  for (const auto& l : po.links)
-    for (int k = 0; k < n; ++k) {
-      if (k == l.from || k == l.to || !dels(k, l.fact)) continue;
+  // Threats: a deleter of a linked fact goes before the achiever or after the
+  // consumer. The deleters of each fact are indexed once: a motion deletes
+  // at(robot, *) for every entity, so scanning every action's deletes for
+  // every link was most of the deordering of a plan for a large team.
+  std::unordered_map<int, std::vector<int>> deleters;  // fact -> positions deleting it, in plan order
+  for (int k = 0; k < n; ++k)
+    for (int f : act(k).del) deleters[f].push_back(k);
+  for (const auto& l : po.links) {
+    const auto found = deleters.find(l.fact);
+    if (found == deleters.end()) continue;
+    for (int k : found->second) {
+      if (k == l.from || k == l.to) continue;
       if (k < l.from) order(k, l.from);
       else if (l.to != kGoalEnd && k > l.to) order(l.to, k);
     }
+  }
   // Each robot executes its actions one after the other.
   for (int i = 0; i < n; ++i) {
     if (act(i).robot.empty()) continue;
