@@ -606,9 +606,10 @@ void Brain::robot_back(const std::string& robot) {
   // The replan while it was gone may have failed goals only it can do: look at them again. Also
   // those it found infeasible then (an existing goal replanned as "infeasible" gets no steps and
   // is PENDING whatever its earlier steps did, so it is not FAILED; found by `comuros soak`).
-  // Goals infeasible from the start (`infeasible`) only if they were found so while robots were
-  // away (waiting_for_robots_: a command given while its robot was lost); for the others nothing
-  // changed.
+  // Goals infeasible from the start (`infeasible`) only if they were found so while this robot
+  // was away (waiting_for_robots_: a command given while its robot was lost); for the others
+  // nothing changed. (Any robot's return replanned them once: at N = 100, robots whose states
+  // came late during the start made 88 replans of the 100-robot team, for a probe "hello".)
   // Work given to a person while it was away goes back to the robots if nobody has reported it
   // done yet: a human was the last resort (found by the crash test of a formation follower's
   // driver, whose robot was lost before its step failed).
@@ -616,11 +617,11 @@ void Brain::robot_back(const std::string& robot) {
   for (const Goal& goal : mission_.goals()) {
     const TaskState state = mission_.goal_state(goal.id);
     const auto waiting = waiting_for_robots_.find(goal.id);
-    const bool waited = waiting != waiting_for_robots_.end();
+    const bool waited = waiting != waiting_for_robots_.end() && waiting->second.count(robot) > 0;
     if (goal.infeasible && !waited) continue;
     if (left_without_work(state, goal)) {
       failed.push_back(goal.id);
-    } else if (waited && waiting->second.count(robot) > 0 && mission_.only_humans_work_on(goal.id)) {
+    } else if (waited && mission_.only_humans_work_on(goal.id)) {
       handed_back.push_back(goal.id);
       for (const std::string& step : mission_.open_human_steps(goal.id)) released.push_back(step);
     }

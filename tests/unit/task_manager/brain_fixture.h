@@ -115,20 +115,24 @@ struct Fixture : ::testing::Test {
     report_robot_states();
   }
   void report_robot_states() {
-    for (const auto& spec : testing::hardware().robots) {
-      RobotState state;
-      state.robot(spec.name);
-      state.type(spec.type);
-      Pose2D pose;
-      pose.x(spec.start[0]);
-      pose.y(spec.start[1]);
-      pose.theta(spec.start[2]);
-      state.pose(pose);
-      state.mode("idle");
-      state.available(true);
-      if (spec.name == "robot_dog") state.carrying({"green_object"});
-      brain->on_robot_state(state);
-    }
+    for (const auto& spec : testing::hardware().robots) report_robot_state(spec.name);
+  }
+  // The robot idle and available where the scenario starts it.
+  void report_robot_state(const std::string& robot) {
+    const scenario::RobotSpec* spec = testing::hardware().robot(robot);
+    ASSERT_NE(spec, nullptr) << robot;
+    RobotState state;
+    state.robot(spec->name);
+    state.type(spec->type);
+    Pose2D pose;
+    pose.x(spec->start[0]);
+    pose.y(spec->start[1]);
+    pose.theta(spec->start[2]);
+    state.pose(pose);
+    state.mode("idle");
+    state.available(true);
+    if (spec->name == "robot_dog") state.carrying({"green_object"});
+    brain->on_robot_state(state);
   }
   void say(const std::string& id, const std::string& text) {
     UserCommand command;

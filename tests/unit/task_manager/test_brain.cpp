@@ -290,6 +290,25 @@ TEST_F(Fixture, AGoalReplannedAsInfeasibleWhileItsRobotWasLostIsPlannedAgainWhen
   EXPECT_EQ(ports.assigned("waffle").back(), "t2:go to bottle") << ports.chat_dump();
 }
 
+// Found by `comuros bench scale --robots 100`: a probe planned while some
+// robots' states were late was replanned (for the whole team) whenever any
+// robot came back, 88 times during one start.
+TEST_F(Fixture, AGoalInfeasibleWhileARobotWasAwayIsReplannedOnlyWhenThatRobotIsBack) {
+  brain->on_robot_gone("waffle");  // it had no work: nothing to replan
+  ASSERT_EQ(ports.requests.size(), 0u) << ports.chat_dump();
+  ports.replies.push_back(plan_json("new1", "infeasible", {}, "waffle is not available", "waffle go to the bottle"));
+  say("c1", "waffle go to the bottle");
+  ASSERT_EQ(ports.requests.size(), 1u) << ports.chat_dump();
+  brain->on_robot_gone("robot_dog");
+  report_robot_state("robot_dog");  // back, but the goal never waited for it
+  EXPECT_EQ(ports.requests.size(), 1u) << ports.chat_dump();
+  ports.replies.push_back(plan_json("g1", "independent", {step_json("s1", "task", {"waffle"}, "go to bottle", {}, "g1")}));
+  report_robot_state("waffle");
+  EXPECT_TRUE(ports.said("Robot waffle is back")) << ports.chat_dump();
+  ASSERT_EQ(ports.requests.size(), 2u) << ports.chat_dump();
+  ASSERT_FALSE(ports.assigned("waffle").empty()) << ports.chat_dump();
+}
+
 TEST_F(Fixture, RestartRebuildsTheMissionAndResendsUnfinishedWorkWithTheSameIds) {
   ports.replies.push_back(plan_json("new1", "sequential",
                                     {step_json("s1", "task", {"robot_dog"}, "sit", {}, "new1"),
