@@ -634,11 +634,13 @@ TEST_F(Fixture, TheWaitForAFreshStateIsBounded) {
 struct DurabilityCheckingPorts : ScriptedPorts {
   const Journal* journal = nullptr;
   int effects_before_sync = 0;
+  std::vector<int64_t> syncs_at_assign;  // the journal's fdatasyncs so far, at each assignment
   void check() {
     if (journal != nullptr && journal->unsynced()) ++effects_before_sync;
   }
   void assign(const TaskAssignment& a) override {
     check();
+    syncs_at_assign.push_back(static_cast<int64_t>(journal->syncs()));
     ScriptedPorts::assign(a);
   }
   void chat(const ChatMessage& m) override {
@@ -651,89 +653,77 @@ struct DurabilityCheckingPorts : ScriptedPorts {
   }
 };
 
-TEST(BrainDurability, NothingLeavesTheTaskManagerBeforeItsRecordsAreOnDisk) {
-  const fs::path path = fs::temp_directory_path() / ("comuros-brain-durability-" + std::to_string(getpid()));
-  fs::remove(path);
-  {
-    auto journal = Journal::open(path, JournalSync::kBeforeEffects);
-    ASSERT_TRUE(journal) << journal.error().message;
-    DurabilityCheckingPorts ports;
-    ports.journal = journal->get();
-    Brain brain(testing::hardware(), BrainOptions{}, **journal, ports);
-    brain.recover();
+// A brain on a real journal, synced before effects; every robot idle.
+class BrainDurability : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    path_ = fs::temp_directory_path() /
+            ("comuros-brain-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "-" +
+             std::to_string(getpid()));
+    fs::remove(path_);
+    auto opened = Journal::open(path_, JournalSync::kBeforeEffects);
+    ASSERT_TRUE(opened) << opened.error().message;
+    journal = std::move(*opened);
+    ports.journal = journal.get();
+    brain = std::make_unique<Brain>(testing::hardware(), BrainOptions{}, *journal, ports);
+    brain->recover();
     for (const auto& spec : testing::hardware().robots) {
       RobotState state;
       state.robot(spec.name);
       state.type(spec.type);
       state.mode("idle");
       state.available(true);
-      brain.on_robot_state(state);
+      brain->on_robot_state(state);
     }
-    ports.replies.push_back(plan_json("new1", "sequential",
-                                      {step_json("s1", "task", {"robot_dog"}, "sit", {}, "new1"),
-                                       step_json("s2", "task", {"waffle"}, "go to robot_dog", {"s1"}, "new1")}));
+  }
+  void TearDown() override {
+    brain.reset();
+    journal.reset();
+    fs::remove(path_);
+  }
+  void say(const std::string& id, const std::string& text) {
     UserCommand command;
-    command.id("c1");
+    command.id(id);
     command.kind(COMMAND_SAY);
     command.source("user");
-    command.text("load the dog");
-    brain.on_command(command);
-    for (const ChatMessage& message : std::vector<ChatMessage>(ports.chats)) brain.on_chat(message);  // journaled as seen
-    TaskStatus done;
-    done.task_id("t1");
-    done.robot("robot_dog");
-    done.state(TASK_COMPLETED);
-    brain.on_status(done);
-    ASSERT_EQ(ports.assigned("waffle"), std::vector<std::string>{"t2:go to robot_dog"}) << ports.chat_dump();
-    EXPECT_EQ(ports.effects_before_sync, 0);
-    EXPECT_LT((*journal)->syncs(), (*journal)->last_seq()) << "one fdatasync per batch, not per record";
+    command.text(text);
+    brain->on_command(command);
   }
-  fs::remove(path);
+
+  DurabilityCheckingPorts ports;
+  std::unique_ptr<Journal> journal;
+  std::unique_ptr<Brain> brain;  // uses the two above
+
+ private:
+  fs::path path_;
+};
+
+TEST_F(BrainDurability, NothingLeavesTheTaskManagerBeforeItsRecordsAreOnDisk) {
+  ports.replies.push_back(plan_json("new1", "sequential",
+                                    {step_json("s1", "task", {"robot_dog"}, "sit", {}, "new1"),
+                                     step_json("s2", "task", {"waffle"}, "go to robot_dog", {"s1"}, "new1")}));
+  say("c1", "load the dog");
+  for (const ChatMessage& message : std::vector<ChatMessage>(ports.chats)) brain->on_chat(message);  // journaled as seen
+  TaskStatus done;
+  done.task_id("t1");
+  done.robot("robot_dog");
+  done.state(TASK_COMPLETED);
+  brain->on_status(done);
+  ASSERT_EQ(ports.assigned("waffle"), std::vector<std::string>{"t2:go to robot_dog"}) << ports.chat_dump();
+  EXPECT_EQ(ports.effects_before_sync, 0);
+  EXPECT_LT(journal->syncs(), journal->last_seq()) << "one fdatasync per batch, not per record";
 }
 
 // The steps of one dispatch are journaled together and synced once, then all
 // sent: a dispatch to N robots must not wait on N fdatasyncs.
-struct SyncCountingPorts : ScriptedPorts {
-  const Journal* journal = nullptr;
-  std::vector<int64_t> syncs_at_assign;
-  void assign(const TaskAssignment& a) override {
-    syncs_at_assign.push_back(static_cast<int64_t>(journal->syncs()));
-    EXPECT_FALSE(journal->unsynced()) << a.robot() << "'s assignment left before its record was on disk";
-    ScriptedPorts::assign(a);
-  }
-};
-
-TEST(BrainDurability, TheStepsOfOneDispatchAreSyncedOnceAndThenAllSent) {
-  const fs::path path = fs::temp_directory_path() / ("comuros-brain-dispatch-sync-" + std::to_string(getpid()));
-  fs::remove(path);
-  {
-    auto journal = Journal::open(path, JournalSync::kBeforeEffects);
-    ASSERT_TRUE(journal) << journal.error().message;
-    SyncCountingPorts ports;
-    ports.journal = journal->get();
-    Brain brain(testing::hardware(), BrainOptions{}, **journal, ports);
-    brain.recover();
-    for (const auto& spec : testing::hardware().robots) {
-      RobotState state;
-      state.robot(spec.name);
-      state.type(spec.type);
-      state.mode("idle");
-      state.available(true);
-      brain.on_robot_state(state);
-    }
-    ports.replies.push_back(plan_json("new1", "independent",
-                                      {step_json("s1", "task", {"robot_dog"}, "sit", {}, "new1"),
-                                       step_json("s2", "task", {"waffle"}, "go to the bottle", {}, "new1")}));
-    UserCommand command;
-    command.id("c1");
-    command.kind(COMMAND_SAY);
-    command.source("user");
-    command.text("dog sit, waffle to the bottle");
-    brain.on_command(command);
-    ASSERT_EQ(ports.syncs_at_assign.size(), 2u) << ports.chat_dump();
-    EXPECT_EQ(ports.syncs_at_assign.front(), ports.syncs_at_assign.back()) << "a sync between two assignments";
-  }
-  fs::remove(path);
+TEST_F(BrainDurability, TheStepsOfOneDispatchAreSyncedOnceAndThenAllSent) {
+  ports.replies.push_back(plan_json("new1", "independent",
+                                    {step_json("s1", "task", {"robot_dog"}, "sit", {}, "new1"),
+                                     step_json("s2", "task", {"waffle"}, "go to the bottle", {}, "new1")}));
+  say("c1", "dog sit, waffle to the bottle");
+  ASSERT_EQ(ports.syncs_at_assign.size(), 2u) << ports.chat_dump();
+  EXPECT_EQ(ports.syncs_at_assign.front(), ports.syncs_at_assign.back()) << "a sync between two assignments";
+  EXPECT_EQ(ports.effects_before_sync, 0);
 }
 
 }  // namespace
