@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -166,7 +167,12 @@ class DemoRun {
     cancels_.reset();
     results_.reset();
     goals_.reset();
-    if (keep_work_) return;
+    // Logs stay for a failed test (not for a failed demo: several tests expect
+    // the demo to fail, and left a directory in /tmp at every run).
+    if (::testing::Test::HasFailure()) {
+      std::fprintf(stderr, "the demo's report and logs are kept in %s\n", work_.c_str());
+      return;
+    }
     std::error_code ignored;
     std::filesystem::remove_all(work_, ignored);
   }
@@ -212,7 +218,6 @@ class DemoRun {
     std::ifstream report_in(work_ / "report.json");
     if (report_in) report = nlohmann::json::parse(report_in, nullptr, false);
     const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-    keep_work_ = !ok;  // logs stay for a failed run
     return ok ? 0 : (WIFEXITED(status) ? WEXITSTATUS(status) : -1);
   }
   // Status of a plan goal by the command text it came from ("" when unknown).
@@ -270,7 +275,6 @@ class DemoRun {
   Isolation isolation_;
   dds::Participant participant_;
   std::filesystem::path work_;
-  bool keep_work_ = false;
   std::mutex mutex_;
   std::unique_ptr<dds::DriverTopicReaders<DriverGoal>> goals_;
   std::unique_ptr<dds::DriverTopicReaders<DriverResult>> results_;

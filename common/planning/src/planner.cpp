@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <map>
+#include <optional>
 #include <set>
 
 #include "comuros/planning/builtin.h"
@@ -324,10 +325,26 @@ json plan_world(World world, PlanStats* stats) {
     SearchResult result;
   };
   bool use_humans = false;
+  // The problem the reachability check below grounded, for the same goals,
+  // frozen robots and humans: the first search takes it instead of grounding
+  // it again (grounding is half of a plan for a large team).
+  struct Grounded {
+    std::vector<std::size_t> which;
+    std::set<std::string> frozen;
+    bool humans = false;
+    Problem problem;
+  };
+  std::optional<Grounded> checked;
   auto run = [&](const std::vector<std::size_t>& which, const std::set<std::string>& frz) {
     std::vector<PlanningGoal> pg;
     for (auto i : which) pg.push_back({goals[i].clauses});
-    Attempt a{ground(world, pg, {frz, use_humans, std::nullopt}), {}};
+    Attempt a;
+    if (checked && checked->which == which && checked->frozen == frz && checked->humans == use_humans) {
+      a.problem = std::move(checked->problem);
+    } else {
+      a.problem = ground(world, pg, {frz, use_humans, std::nullopt});
+    }
+    checked.reset();
     // Ordered goals are reached one after another (each search keeps the
     // earlier ones), then the rest jointly; otherwise all jointly.
     std::vector<std::size_t> sequence;
@@ -393,6 +410,7 @@ json plan_world(World world, PlanStats* stats) {
         std::string why = explain_unreachable(world, pb, costs, goals[which[k]].clauses);
         goals[which[k]].infeasible = why.empty() ? "no sequence of actions achieves it from the current state" : why;
       }
+    checked = Grounded{which, frozen, use_humans, std::move(pb)};
     break;
   }
 
