@@ -49,6 +49,8 @@ TEST(AgentCore, RunsATaskAndReportsInProgressThenCompleted) {
   EXPECT_EQ(driver.snapshot(), (std::vector<std::string>{"go_to(bottle)"}));
   EXPECT_EQ(llm.count(), 1u);
   EXPECT_EQ(outputs.last_state("s9"), -1);
+  // The "done" chat line follows the status.
+  ASSERT_TRUE(eventually([&] { return outputs.chats_copy().size() >= 2; }, 10s));
   const auto chats = outputs.chats_copy();
   ASSERT_EQ(chats.size(), 2u);
   EXPECT_EQ(chats[0].text(), "starting: go to the bottle");
@@ -82,9 +84,13 @@ TEST(AgentCore, TwoInvalidProgramsAreFailedWithTheReason) {
   ASSERT_TRUE(eventually([&] { return outputs.last_state("s1") == TASK_FAILED; }, 10s));
   EXPECT_EQ(llm.count(), 2u);
   EXPECT_NE(outputs.last_detail("s1").find("bad argument 1 (target)"), std::string::npos) << outputs.last_detail("s1");
+  // The chat line follows the status (CI under ASan once read the chat in between).
+  const bool told = eventually([&] {
+    const auto chats = outputs.chats_copy();
+    return !chats.empty() && chats.back().text().rfind("failed: go to the bottle: ", 0) == 0;
+  }, 10s);
   const auto chats = outputs.chats_copy();
-  ASSERT_FALSE(chats.empty());
-  EXPECT_EQ(chats.back().text().rfind("failed: go to the bottle: ", 0), 0u) << chats.back().text();
+  EXPECT_TRUE(told) << (chats.empty() ? std::string("no chat") : chats.back().text());
 }
 
 TEST(AgentCore, AFailingPrimitiveIsNeverCompleted) {
