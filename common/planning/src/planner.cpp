@@ -335,14 +335,17 @@ json plan_world(World world, PlanStats* stats) {
     Problem problem;
   };
   std::optional<Grounded> checked;
-  auto run = [&](const std::vector<std::size_t>& which, const std::set<std::string>& frz) {
+  auto planning_goals = [&](const std::vector<std::size_t>& which) {
     std::vector<PlanningGoal> pg;
     for (auto i : which) pg.push_back({goals[i].clauses});
+    return pg;
+  };
+  auto run = [&](const std::vector<std::size_t>& which, const std::set<std::string>& frz) {
     Attempt a;
     if (checked && checked->which == which && checked->frozen == frz && checked->humans == use_humans) {
       a.problem = std::move(checked->problem);
     } else {
-      a.problem = ground(world, pg, {frz, use_humans, std::nullopt});
+      a.problem = ground(world, planning_goals(which), {frz, use_humans, std::nullopt});
     }
     checked.reset();
     // Ordered goals are reached one after another (each search keeps the
@@ -385,9 +388,7 @@ json plan_world(World world, PlanStats* stats) {
   // Relaxed reachability: cheap, and gives the reasons.
   for (int pass = 0; pass < 3; ++pass) {
     auto which = feasible();
-    std::vector<PlanningGoal> pg;
-    for (auto i : which) pg.push_back({goals[i].clauses});
-    Problem pb = ground(world, pg, {frozen, use_humans, std::nullopt});
+    Problem pb = ground(world, planning_goals(which), {frozen, use_humans, std::nullopt});
     RelaxedHeuristic h(pb);
     std::vector<double> costs = h.fact_costs(pb.init);
     bool all = true;
