@@ -154,6 +154,14 @@ TEST_F(BenchSmoke, ScaleStartsATeamAndDispatchesToAll) {
   EXPECT_GE(result["idle"]["cpu_percent_of_one_core"].get<double>(), 0.0);
   EXPECT_TRUE(result["dispatch_to_all"]["all_in_progress"].get<bool>()) << result.dump();
   EXPECT_GT(result["dispatch_to_all"]["all_in_progress_ms"].get<double>(), 0.0);
+  // The raw DDS baseline: as many bare peers as the system's processes, each answered.
+  const json& dds = result["dds_baseline"];
+  EXPECT_EQ(dds["processes"], 10) << result.dump();
+  EXPECT_EQ(dds["rss_mb"]["n"], 10);
+  EXPECT_GT(dds["all_answered_ms"].get<double>(), 0.0);
+  EXPECT_EQ(dds["dispatch_to_all_ms"]["n"], 10);
+  EXPECT_GT(dds["dispatch_to_all_ms"]["p50"].get<double>(), 0.0);
+  EXPECT_GT(result["vs_dds"]["dispatch_to_all"].get<double>(), 0.0);
 }
 
 TEST_F(BenchSmoke, ScaleRunsWithADiscoveryServer) {
@@ -164,6 +172,9 @@ TEST_F(BenchSmoke, ScaleRunsWithADiscoveryServer) {
   EXPECT_EQ(result["processes"], 9);  // the server, 2 agents, 2 drivers and the four services
   EXPECT_TRUE(result["idle"]["cpu_percent_by_kind"].contains("discovery-server")) << result.dump();
   EXPECT_TRUE(result["dispatch_to_all"]["all_in_progress"].get<bool>()) << result.dump();
+  // The baseline runs with the server's settings too.
+  EXPECT_EQ(result["dds_baseline"]["processes"], 8) << result.dump();
+  EXPECT_GT(result["dds_baseline"]["all_answered_ms"].get<double>(), 0.0);
 }
 
 }  // namespace

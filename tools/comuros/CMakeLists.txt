@@ -11,3 +11,6 @@ target_link_libraries(comuros PRIVATE comuros_evaluation)
 target_link_libraries(comuros PRIVATE comuros_launch)
 target_link_libraries(comuros PRIVATE comuros_record)
 target_link_libraries(comuros PRIVATE comuros_bench)
+# `bench scale` starts it for its raw DDS baseline.
+target_link_libraries(comuros PRIVATE comuros_bench_peer_topics)
+add_dependencies(comuros comuros-bench-peer)

@@ -4,11 +4,13 @@
 
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
 
 #include "comuros/dds/participant.h"
+#include "comuros/process/process_group.h"
 
 namespace comuros::cli {
 
@@ -25,5 +27,18 @@ std::optional<std::string> wait_for_log_line(const std::filesystem::path& log, c
 
 // The child's log directory: --logs or /tmp/comuros-bench-NAME-<pid>.
 std::filesystem::path bench_log_dir(const std::string& name, const std::string& logs_option);
+
+// CPU seconds used so far by each of `children` (0 for one that is gone).
+std::map<pid_t, double> cpu_seconds_now(const std::vector<process::Child>& children);
+
+// The CPU `children` used since `before` (cpu_seconds_now) over `window_s`,
+// in % of one core: all of it, and by kind_of(child name).
+struct CpuUse {
+  double percent = 0.0;
+  double seconds = 0.0;
+  std::map<std::string, double> percent_by_kind;
+};
+CpuUse cpu_since(const std::vector<process::Child>& children, const std::map<pid_t, double>& before, double window_s,
+                 const std::function<std::string(const std::string&)>& kind_of);
 
 }  // namespace comuros::cli

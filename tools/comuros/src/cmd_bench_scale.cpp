@@ -7,15 +7,19 @@
 //  - idle: CPU of all children over a quiet window (% of one core), and RSS
 //    per agent and per driver (VmRSS);
 //  - dispatch to all: one command giving every robot a step -> every robot
-//    reported IN_PROGRESS (and the first driver goal of each robot).
+//    reported IN_PROGRESS (and the first driver goal of each robot);
+//  - first, the same figures for bare DDS participants, as many as the
+//    system's processes (bench_dds_baseline.h), unless --no-dds-baseline.
 #include <algorithm>
 #include <cstdlib>
 #include <condition_variable>
 #include <cstdio>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <thread>
 
+#include "bench_dds_baseline.h"
 #include "bench_discovery_server.h"
 #include "bench_processes.h"
 #include "bench_registry.h"
@@ -41,7 +45,8 @@ using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 
 constexpr const char* kUsage =
-    "--robots N [--idle-s S] [--timeout S] [--lease-ms MS] [--discovery-server] [--logs DIR] [--json FILE|-]";
+    "--robots N [--idle-s S] [--timeout S] [--lease-ms MS] [--discovery-server] [--no-dds-baseline] [--logs DIR] "
+    "[--json FILE|-]";
 
 int usage_error(const std::string& message) { return bench_usage_error("scale", kUsage, message); }
 
@@ -133,34 +138,9 @@ std::string child_kind(const std::string& name) {
   return name;
 }
 
-std::map<pid_t, double> cpu_seconds_now(const process::ProcessGroup& group) {
-  std::map<pid_t, double> used;
-  for (const process::Child& child : group.children()) used[child.pid] = bench::cpu_seconds(child.pid).value_or(0.0);
-  return used;
-}
-
-// The children's CPU since `before` (cpu_seconds_now) over `window_s`, in %
-// of one core: all of it, and by child_kind.
-struct CpuUse {
-  double percent = 0.0;
-  std::map<std::string, double> percent_by_kind;
-};
-CpuUse cpu_since(const process::ProcessGroup& group, const std::map<pid_t, double>& before, double window_s) {
-  CpuUse use;
-  const double window = std::max(window_s, 1e-3);
-  for (const process::Child& child : group.children()) {
-    const auto at_start = before.find(child.pid);
-    const double start = at_start != before.end() ? at_start->second : 0.0;
-    const double percent = 100.0 * (bench::cpu_seconds(child.pid).value_or(start) - start) / window;
-    use.percent += percent;
-    use.percent_by_kind[child_kind(child.name)] += percent;
-  }
-  return use;
-}
-
 int bench_scale(int argc, char** argv) {
   auto args = service::Args::parse(argc, argv,
-                                   {"robots", "idle-s", "timeout", "lease-ms", "discovery-server!", "logs", "json"}, 3);
+                                   {"robots", "idle-s", "timeout", "lease-ms", "discovery-server!", "no-dds-baseline!", "logs", "json"}, 3);
   if (!args) return usage_error(args.error().message);
   int robots = 0;
   double idle_s = 10.0, timeout_s = 180.0;
@@ -218,14 +198,31 @@ int bench_scale(int argc, char** argv) {
     return std::nullopt;
   };
 
-  // Discovery. The task manager holds a command until every robot reported
-  // (at most its --robot-wait, 10 s), so its answer to a probe sent at once
-  // marks when it saw all N.
-  const auto launch = Clock::now();
+  // The raw DDS baseline first, with as many processes as the system (its
+  // children but the discovery server, which both use) and the same settings.
   auto child_env = bench_child_env(options);
   child_env.insert(discovery_env.begin(), discovery_env.end());
   if (lease_ms != 0) child_env["COMUROS_LEASE_MS"] = std::to_string(lease_ms);
   SystemOptions system{(*dir / "scenario.json").string(), "builtin", child_env, "", {}};
+  std::optional<DdsBaseline> baseline;
+  if (!args->has("no-dds-baseline")) {
+    DdsBaselineOptions baseline_options;
+    baseline_options.addressed = scenario->robot_names();
+    baseline_options.other_peers = static_cast<int>(system_specs(group.log_dir(), *scenario, system).size()) - robots;
+    baseline_options.idle_window = std::chrono::milliseconds(static_cast<int64_t>(idle_s * 1000));
+    baseline_options.timeout = timeout;
+    baseline_options.child_env = child_env;
+    baseline_options.shared = group.children();
+    auto measured = measure_dds_baseline(participant, group.log_dir() / "dds-baseline", baseline_options);
+    if (!measured) return fail("raw DDS baseline: " + measured.error().message, group);
+    baseline = *measured;
+    std::this_thread::sleep_for(3s);  // the peers' participants leave the server and this process
+  }
+
+  // Discovery. The task manager holds a command until every robot reported
+  // (at most its --robot-wait, 10 s), so its answer to a probe sent at once
+  // marks when it saw all N.
+  const auto launch = Clock::now();
   if (Status started = start_system(group, *scenario, system); !started) return fail(started.error().message, group);
   const double spawn_ms = ms_between(launch, Clock::now());
   if (!commands.wait_for_readers(1, timeout)) return fail("the task manager's command reader never matched", group);
@@ -256,11 +253,11 @@ int bench_scale(int argc, char** argv) {
 
   // Idle: nothing to do; every child's CPU over the window, and memory.
   std::this_thread::sleep_for(2s);  // let start-up work (discovery bursts) end
-  const auto idle_cpu_before = cpu_seconds_now(group);
+  const auto idle_cpu_before = cpu_seconds_now(group.children());
   const auto idle_start = Clock::now();
   std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int64_t>(idle_s * 1000)));
   const double idle_window_s = ms_between(idle_start, Clock::now()) / 1000.0;
-  const CpuUse idle_cpu = cpu_since(group, idle_cpu_before, idle_window_s);
+  const CpuUse idle_cpu = cpu_since(group.children(), idle_cpu_before, idle_window_s, child_kind);
   std::vector<double> agent_rss_mb, driver_rss_mb;
   json services_rss = json::object();
   for (const process::Child& child : group.children()) {
@@ -275,7 +272,7 @@ int bench_scale(int argc, char** argv) {
   std::string text;
   for (const scenario::RobotSpec& robot : scenario->robots) text += (text.empty() ? "" : "; ") + robot.name + " go to dock_1";
   arrivals.start(Clock::now());
-  const auto dispatch_cpu_before = cpu_seconds_now(group);
+  const auto dispatch_cpu_before = cpu_seconds_now(group.children());
   const auto dispatch_start = Clock::now();
   auto dispatch = send(text);
   if (!dispatch) return fail(dispatch.error().message, group);
@@ -283,7 +280,7 @@ int bench_scale(int argc, char** argv) {
   // How busy the machine was meanwhile: a dispatch slower than its CPU over
   // two cores waits on something; one close to it is compute-bound.
   const double dispatch_window_s = ms_between(dispatch_start, Clock::now()) / 1000.0;
-  const CpuUse dispatch_cpu = cpu_since(group, dispatch_cpu_before, dispatch_window_s);
+  const CpuUse dispatch_cpu = cpu_since(group.children(), dispatch_cpu_before, dispatch_window_s, child_kind);
   const auto goals = arrivals.goals();
   const auto assignments = arrivals.assignments();
   std::vector<double> in_progress_ms, goal_ms, assigned_ms;
@@ -345,25 +342,59 @@ int bench_scale(int argc, char** argv) {
                   {{"discovery_s", 10}, {"dispatch_to_all_ms", 200}, {"rss_per_agent_mb", 25}, {"idle_cpu_percent", 5}}}};
   if (!tm_missing.empty()) result["discovery"]["task_manager_message"] = tm_missing;
 
-  bench::Table table({"measure", "value", "target (N=100)"});
-  table.add({"processes", std::to_string(group.children().size()), "-"});
-  table.add({"task manager sees all N", bench::fixed(tm_sees_all_ms / 1000.0, 2) + " s" + (tm_missing.empty() ? "" : " (gave up)"), "< 10 s"});
-  table.add({"all services + robots ready", bench::fixed(all_ready_ms / 1000.0, 2) + " s", "-"});
-  table.add({"dispatch to all IN_PROGRESS", all_in_progress ? bench::fixed(progress.max, 1) + " ms" : std::to_string(in_progress.size()) + "/" + std::to_string(robots) + " robots", "< 200 ms"});
-  table.add({"  median robot IN_PROGRESS", bench::fixed(progress.p50, 1) + " ms", "-"});
-  table.add({"  of which the plan (model)", bench::fixed(plan_ms, 1) + " ms (" + bench::fixed(planner_model_ms, 1) + " ms)", "-"});
-  table.add({"  after the plan, all IN_PROGRESS", all_in_progress && planned ? bench::fixed(after.max, 1) + " ms" : "-", "-"});
-  table.add({"  assignments seen p50/max", bench::fixed(assigned.p50, 1) + " / " + bench::fixed(assigned.max, 1) + " ms", "-"});
-  table.add({"  assignment -> IN_PROGRESS p50/max", bench::fixed(agent_reaction.p50, 1) + " / " + bench::fixed(agent_reaction.max, 1) + " ms", "-"});
-  table.add({"  CPU meanwhile", bench::fixed(dispatch_cpu.percent, 0) + " % of one core", "-"});
-  for (const auto& [kind, percent] : dispatch_cpu.percent_by_kind) {
-    if (percent >= 1.0) table.add({"    " + kind, bench::fixed(percent, 0) + " %", "-"});
+  // The same figure for bare DDS with as many processes, and the ratio.
+  const double dispatch_cpu_ms = dispatch_cpu.seconds * 1000.0;
+  if (baseline) {
+    result["dds_baseline"] = {{"processes", baseline->processes},
+                              {"spawn_ms", baseline->spawn_ms},
+                              {"all_answered_ms", baseline->all_answered_ms},
+                              {"idle", {{"window_s", baseline->idle_window_s}, {"cpu_percent_of_one_core", baseline->idle_cpu_percent}}},
+                              {"rss_mb", bench::to_json(baseline->rss_mb)},
+                              {"dispatch_to_all_ms", bench::to_json(baseline->dispatch_ms)},
+                              {"dispatch_cpu_ms", baseline->dispatch_cpu_ms}};
+    auto ratio = [](double ours, double dds) { return dds > 0.0 && ours >= 0.0 ? ours / dds : -1.0; };
+    result["vs_dds"] = {{"discovery", ratio(tm_sees_all_ms, baseline->all_answered_ms)},
+                        {"dispatch_to_all", ratio(all_in_progress ? progress.max : -1.0, baseline->dispatch_ms.p50)},
+                        {"dispatch_cpu", ratio(dispatch_cpu_ms, baseline->dispatch_cpu_ms)},
+                        {"idle_cpu", ratio(idle_cpu.percent, baseline->idle_cpu_percent)}};
   }
-  table.add({"  first driver goal p50/max", bench::fixed(first_goals.p50, 1) + " / " + bench::fixed(first_goals.max, 1) + " ms", "-"});
-  table.add({"RSS per agent p50/max", bench::fixed(agents.p50, 1) + " / " + bench::fixed(agents.max, 1) + " MB", "< 25 MB"});
-  table.add({"RSS per driver p50/max", bench::fixed(drivers.p50, 1) + " / " + bench::fixed(drivers.max, 1) + " MB", "-"});
-  table.add({"idle CPU, whole system", bench::fixed(idle_cpu.percent, 1) + " % of one core", "< 5 %"});
-  for (const auto& [kind, percent] : idle_cpu.percent_by_kind) table.add({"  idle CPU " + kind, bench::fixed(percent, 1) + " %", "-"});
+  result["dispatch_to_all"]["cpu_ms"] = dispatch_cpu_ms;
+  auto dds_cell = [&](const std::function<std::string(const DdsBaseline&)>& cell) {
+    return baseline ? cell(*baseline) : std::string("-");
+  };
+  bench::Table table({"measure", "value", "raw DDS, same processes", "target (N=100)"});
+  table.add({"processes", std::to_string(group.children().size()),
+             dds_cell([](const DdsBaseline& b) { return std::to_string(b.processes) + " peers"; }), "-"});
+  table.add({"task manager sees all N", bench::fixed(tm_sees_all_ms / 1000.0, 2) + " s" + (tm_missing.empty() ? "" : " (gave up)"),
+             dds_cell([](const DdsBaseline& b) { return bench::fixed(b.all_answered_ms / 1000.0, 2) + " s, all peers answer"; }),
+             "< 10 s"});
+  table.add({"  of which spawning", bench::fixed(spawn_ms / 1000.0, 2) + " s",
+             dds_cell([](const DdsBaseline& b) { return bench::fixed(b.spawn_ms / 1000.0, 2) + " s"; }), "-"});
+  table.add({"all services + robots ready", bench::fixed(all_ready_ms / 1000.0, 2) + " s", "-", "-"});
+  table.add({"dispatch to all IN_PROGRESS", all_in_progress ? bench::fixed(progress.max, 1) + " ms" : std::to_string(in_progress.size()) + "/" + std::to_string(robots) + " robots",
+             dds_cell([](const DdsBaseline& b) {
+               return bench::fixed(b.dispatch_ms.p50, 1) + " ms (p50 of " + std::to_string(b.dispatch_ms.n) + ", max " +
+                      bench::fixed(b.dispatch_ms.max, 1) + ")";
+             }),
+             "< 200 ms"});
+  table.add({"  median robot IN_PROGRESS", bench::fixed(progress.p50, 1) + " ms", "-", "-"});
+  table.add({"  of which the plan (model)", bench::fixed(plan_ms, 1) + " ms (" + bench::fixed(planner_model_ms, 1) + " ms)", "-", "-"});
+  table.add({"  after the plan, all IN_PROGRESS", all_in_progress && planned ? bench::fixed(after.max, 1) + " ms" : "-", "-", "-"});
+  table.add({"  assignments seen p50/max", bench::fixed(assigned.p50, 1) + " / " + bench::fixed(assigned.max, 1) + " ms", "-", "-"});
+  table.add({"  assignment -> IN_PROGRESS p50/max", bench::fixed(agent_reaction.p50, 1) + " / " + bench::fixed(agent_reaction.max, 1) + " ms", "-", "-"});
+  table.add({"  CPU meanwhile", bench::fixed(dispatch_cpu.percent, 0) + " % of one core, " + bench::fixed(dispatch_cpu_ms, 0) + " ms",
+             dds_cell([](const DdsBaseline& b) { return bench::fixed(b.dispatch_cpu_ms, 0) + " ms per round"; }), "-"});
+  for (const auto& [kind, percent] : dispatch_cpu.percent_by_kind) {
+    if (percent >= 1.0) table.add({"    " + kind, bench::fixed(percent, 0) + " %", "-", "-"});
+  }
+  table.add({"  first driver goal p50/max", bench::fixed(first_goals.p50, 1) + " / " + bench::fixed(first_goals.max, 1) + " ms", "-", "-"});
+  table.add({"RSS per agent p50/max", bench::fixed(agents.p50, 1) + " / " + bench::fixed(agents.max, 1) + " MB",
+             dds_cell([](const DdsBaseline& b) { return bench::fixed(b.rss_mb.p50, 1) + " / " + bench::fixed(b.rss_mb.max, 1) + " MB per peer"; }),
+             "< 25 MB"});
+  table.add({"RSS per driver p50/max", bench::fixed(drivers.p50, 1) + " / " + bench::fixed(drivers.max, 1) + " MB", "-", "-"});
+  table.add({"idle CPU, whole system", bench::fixed(idle_cpu.percent, 1) + " % of one core",
+             dds_cell([](const DdsBaseline& b) { return bench::fixed(b.idle_cpu_percent, 1) + " %"; }), "< 5 %"});
+  for (const auto& [kind, percent] : idle_cpu.percent_by_kind) table.add({"  idle CPU " + kind, bench::fixed(percent, 1) + " %", "-", "-"});
   const std::string discovery = std::string(discovery_server ? "discovery server" : "multicast discovery") + ", lease " +
                                 std::to_string(options.lease.count()) + " ms";
   const std::string out = "scale, " + std::to_string(robots) + " robots, builtin model, " + discovery + "; " +
