@@ -5,6 +5,7 @@
 #include <map>
 #include <tuple>
 
+#include "comuros/planning/relevance.h"
 #include "comuros/planning/verbs.h"
 
 namespace comuros::planning {
@@ -319,7 +320,14 @@ Problem ground(const World& world, const std::vector<PlanningGoal>& goals, const
     for (std::size_t i = 0; i < atom.args.size(); ++i) by_arg[{atom.pred, i, atom.args[i]}].push_back(static_cast<int>(f));
   }
   static const std::vector<int> kNone;
+  std::vector<char> wants_deletes;
+  if (options.relevant_deletes_only) {
+    pb.relevant_deletes_only = true;
+    wants_deletes.assign(pb.actions.size(), 0);
+    for (int a : relevant_actions(pb)) wants_deletes[static_cast<std::size_t>(a)] = 1;
+  }
   for (const auto& pd : pending) {
+    if (!wants_deletes.empty() && wants_deletes[pd.action] == 0) continue;
     GroundAction& ga = pb.actions[pd.action];
     const Pattern& pattern = *pd.pattern;
     auto bound = std::find_if(pattern.terms.begin(), pattern.terms.end(),

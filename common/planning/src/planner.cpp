@@ -345,7 +345,7 @@ json plan_world(World world, PlanStats* stats) {
     if (checked && checked->which == which && checked->frozen == frz && checked->humans == use_humans) {
       a.problem = std::move(checked->problem);
     } else {
-      a.problem = ground(world, planning_goals(which), {frz, use_humans, std::nullopt});
+      a.problem = ground(world, planning_goals(which), {frz, use_humans, std::nullopt, /*relevant_deletes_only=*/true});
     }
     checked.reset();
     // Ordered goals are reached one after another (each search keeps the
@@ -388,7 +388,7 @@ json plan_world(World world, PlanStats* stats) {
   // Relaxed reachability: cheap, and gives the reasons.
   for (int pass = 0; pass < 3; ++pass) {
     auto which = feasible();
-    Problem pb = ground(world, planning_goals(which), {frozen, use_humans, std::nullopt});
+    Problem pb = ground(world, planning_goals(which), {frozen, use_humans, std::nullopt, /*relevant_deletes_only=*/true});
     RelaxedHeuristic h(pb);
     std::vector<double> costs = h.fact_costs(pb.init);
     bool all = true;

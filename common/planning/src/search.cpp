@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <queue>
-#include <unordered_map>
+#include <unordered_set>
 
 #include "comuros/planning/heuristic.h"
 #include "comuros/planning/relevance.h"
@@ -35,7 +35,26 @@ SearchResult search(const Problem& pb, std::size_t node_limit) {
     int action;
   };
   std::vector<Node> nodes;
-  std::unordered_map<State, double, StateHash> best_g;
+  // The cheapest node of each state seen, by index: the set looks states up
+  // in `nodes` rather than keeping a copy of each (a team's states are
+  // kilobytes; thousands are generated).
+  struct ByState {
+    using is_transparent = void;
+    const std::vector<Node>* nodes;
+    const State& state(int n) const { return (*nodes)[static_cast<std::size_t>(n)].state; }
+    std::size_t operator()(int n) const { return state(n).hash(); }
+    std::size_t operator()(const State& s) const { return s.hash(); }
+    bool operator()(int a, int b) const { return state(a) == state(b); }
+    bool operator()(int a, const State& b) const { return state(a) == b; }
+    bool operator()(const State& a, int b) const { return a == state(b); }
+  };
+  const ByState by_state{&nodes};
+  std::unordered_set<int, ByState, ByState> best(0, by_state, by_state);
+  // Keeps `node` as the cheapest of its state (the caller checked it is cheaper).
+  auto note_best = [&](int node) {
+    if (auto it = best.find(nodes[static_cast<std::size_t>(node)].state); it != best.end()) best.erase(it);
+    best.insert(node);
+  };
   struct Entry {
     double f, g;
     std::size_t order;
@@ -52,14 +71,14 @@ SearchResult search(const Problem& pb, std::size_t node_limit) {
   double h0 = heuristic.evaluate(pb.init);
   if (h0 == kUnreachable) return result;
   nodes.push_back({pb.init, 0.0, -1, -1});
-  best_g[pb.init] = 0.0;
+  note_best(0);
   open.push({h0, 0.0, order++, 0});
 
   while (!open.empty()) {
     Entry e = open.top();
     open.pop();
-    const Node node = nodes[static_cast<std::size_t>(e.node)];
-    if (node.g > best_g[node.state]) continue;  // stale entry
+    const Node node = nodes[static_cast<std::size_t>(e.node)];  // a copy: `nodes` grows below
+    if (node.g > nodes[static_cast<std::size_t>(*best.find(node.state))].g) continue;  // stale entry
     if (goals_hold(pb, node.state)) {
       result.solved = true;
       for (int n = e.node; nodes[static_cast<std::size_t>(n)].parent >= 0; n = nodes[static_cast<std::size_t>(n)].parent)
@@ -79,12 +98,12 @@ SearchResult search(const Problem& pb, std::size_t node_limit) {
       for (int f : act.add) next.set(f);
       if (next == node.state) continue;
       double g = node.g + act.cost;
-      auto it = best_g.find(next);
-      if (it != best_g.end() && it->second <= g) continue;
+      auto it = best.find(next);
+      if (it != best.end() && nodes[static_cast<std::size_t>(*it)].g <= g) continue;
       double h = heuristic.evaluate(next);
       if (h == kUnreachable) continue;
-      best_g[next] = g;
       nodes.push_back({std::move(next), g, e.node, a});
+      note_best(static_cast<int>(nodes.size() - 1));
       ++result.generated;
       open.push({g + h, g, order++, static_cast<int>(nodes.size() - 1)});
     }

@@ -93,6 +93,23 @@ TEST(Relevance, TheHeuristicOverTheRelevantActionsIsTheHeuristicOverAll) {
   RelaxedHeuristic all(pb);
   RelaxedHeuristic relevant(pb, relevant_actions(pb));
   EXPECT_EQ(all.evaluate(pb.init), relevant.evaluate(pb.init));
+  // Each relevant fact (a goal's, or a precondition of a relevant action)
+  // costs the same over all actions: all its adders are relevant. (The
+  // subset's heuristic scans only the facts its actions touch.)
+  const std::vector<double> all_costs = all.fact_costs(pb.init);
+  const std::vector<double> relevant_costs = relevant.fact_costs(pb.init);
+  std::vector<int> relevant_facts;
+  for (const auto& conds : pb.goals)
+    for (const auto& cond : conds)
+      for (const auto& alt : cond.alternatives) relevant_facts.insert(relevant_facts.end(), alt.begin(), alt.end());
+  for (int a : relevant_actions(pb)) {
+    const auto& pre = pb.actions[static_cast<std::size_t>(a)].pre;
+    relevant_facts.insert(relevant_facts.end(), pre.begin(), pre.end());
+  }
+  ASSERT_FALSE(relevant_facts.empty());
+  for (int f : relevant_facts) {
+    EXPECT_EQ(all_costs[static_cast<std::size_t>(f)], relevant_costs[static_cast<std::size_t>(f)]) << pb.facts.atom(f).str();
+  }
   SearchResult r = search(pb, 10000);
   ASSERT_TRUE(r.solved);
   State s = pb.init;

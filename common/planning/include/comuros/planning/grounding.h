@@ -65,6 +65,7 @@ struct Problem {
   std::vector<std::vector<Condition>> goals;  // per planning goal: all conditions must hold at the end
   std::set<std::string> static_facts;         // Atom::str() of true static facts
   std::set<std::string> fluent_preds;
+  bool relevant_deletes_only = false;  // as grounded: an irrelevant action's `del` is empty
 };
 
 // One call of a primitive: who, which, with what.
@@ -81,6 +82,10 @@ struct GroundingOptions {
   // When set, only these calls are grounded: checking given steps needs their
   // calls, not every action of the team (N robots ground O(N^2) motions).
   std::optional<std::set<ActionKey>> only;
+  // Deletes only for the actions relevant to the goals (relevance.h), the
+  // only ones a search tries or a plan holds: a motion deletes at(R, *) for
+  // every entity, so a team of N grounds O(N^3) deletes for all of them.
+  bool relevant_deletes_only = false;
 };
 
 Problem ground(const World& world, const std::vector<PlanningGoal>& goals, const GroundingOptions& options);
