@@ -123,5 +123,37 @@ TEST(Relevance, TheHeuristicOverTheRelevantActionsIsTheHeuristicOverAll) {
   EXPECT_EQ(r.plan.size(), 8u);  // the recovery's optimal plan; the six extra robots change nothing
 }
 
+TEST(Relevance, DeletesGroundedForTheRelevantActionsOnlyAreTheirWholeDeletes) {
+  World w = team_world(6);
+  const auto goals = testing::recovery_goals();
+  const Problem whole = ground(w, goals, {});
+  GroundingOptions options;
+  options.relevant_deletes_only = true;
+  const Problem lean = ground(w, goals, options);
+  EXPECT_FALSE(whole.relevant_deletes_only);
+  EXPECT_TRUE(lean.relevant_deletes_only);
+  ASSERT_EQ(lean.actions.size(), whole.actions.size());
+  const std::vector<int> relevant = relevant_actions(whole);
+  EXPECT_EQ(relevant_actions(lean), relevant);
+  std::vector<char> is_relevant(whole.actions.size(), 0);
+  for (int a : relevant) is_relevant[static_cast<std::size_t>(a)] = 1;
+  std::size_t skipped = 0;
+  for (std::size_t a = 0; a < whole.actions.size(); ++a) {
+    EXPECT_EQ(lean.actions[a].pre, whole.actions[a].pre) << whole.actions[a].label();
+    EXPECT_EQ(lean.actions[a].add, whole.actions[a].add) << whole.actions[a].label();
+    if (is_relevant[a] != 0) {
+      EXPECT_EQ(lean.actions[a].del, whole.actions[a].del) << whole.actions[a].label();
+    } else {
+      EXPECT_TRUE(lean.actions[a].del.empty()) << whole.actions[a].label();
+      skipped += whole.actions[a].del.size();
+    }
+  }
+  EXPECT_GT(skipped, 0u);  // the six idle robots' motions delete something
+  // And the search finds the same plan on either.
+  const SearchResult on_whole = search(whole, 10000), on_lean = search(lean, 10000);
+  ASSERT_TRUE(on_whole.solved);
+  EXPECT_EQ(on_lean.plan, on_whole.plan);
+}
+
 }  // namespace
 }  // namespace comuros::planning
