@@ -1,5 +1,6 @@
 // comuros-robot-agent --scenario SPEC --robot NAME [--code-timeout-ms N]
 //   [--driver-timeout-ms N] [--memory-mib N] [--instruction-budget N] [--program-timeout-s N]
+//   [--moving-state-ms N]
 // One robot's agent: task assignments in, LLM-written Lua programs run in a
 // sandbox against the robot's driver, honest task status out.
 #include <cstdio>
@@ -16,7 +17,8 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: comuros-robot-agent --scenario SPEC --robot NAME [--code-timeout-ms N] [--driver-timeout-ms N]\n"
-    "       [--memory-mib N] [--instruction-budget N] [--program-timeout-s N]";
+    "       [--memory-mib N] [--instruction-budget N] [--program-timeout-s N] [--moving-state-ms N]\n"
+    "  --moving-state-ms  a moving robot's state (only its pose new) at most this often (default 250; 0 = every one)";
 
 bool parse_number(const std::string& text, long long min, long long max, long long& value) {
   try {
@@ -32,7 +34,7 @@ int body(int argc, char** argv) {
   using namespace comuros;
   auto args = service::Args::parse(argc, argv,
                                    {"scenario", "robot", "code-timeout-ms", "driver-timeout-ms", "memory-mib",
-                                    "instruction-budget", "program-timeout-s", "help!"});
+                                    "instruction-budget", "program-timeout-s", "moving-state-ms", "help!"});
   if (!args) {
     std::fprintf(stderr, "comuros-robot-agent: %s\n%s\n", args.error().message.c_str(), kUsage);
     return 2;
@@ -54,7 +56,8 @@ int body(int argc, char** argv) {
                             {"driver-timeout-ms", 120000, 100, 3600000, 0},
                             {"memory-mib", 8, 1, 1024, 0},
                             {"instruction-budget", 200000000, 1000, 100000000000LL, 0},
-                            {"program-timeout-s", 1800, 1, 86400, 0}};
+                            {"program-timeout-s", 1800, 1, 86400, 0},
+                            {"moving-state-ms", 250, 0, 10000, 0}};
   for (NumberOption& option : options) {
     option.value = option.fallback;
     if (args->has(option.name) &&
@@ -81,6 +84,7 @@ int body(int argc, char** argv) {
   config.limits.memory_bytes = static_cast<std::size_t>(options[2].value) * 1024u * 1024u;
   config.limits.instruction_budget = static_cast<uint64_t>(options[3].value);
   config.limits.wall_timeout = std::chrono::seconds(options[4].value);
+  config.moving_state_period = std::chrono::milliseconds(options[5].value);
   agent::DdsAgentOptions dds_options;
   dds_options.code_timeout = std::chrono::milliseconds(options[0].value);
   dds_options.driver_timeout = std::chrono::milliseconds(options[1].value);

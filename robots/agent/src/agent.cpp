@@ -23,6 +23,14 @@ bool same_state(const DriverState& a, const DriverState& b) {
          a.battery() == b.battery();
 }
 
+// Only the pose and the battery differ: what a moving robot's states do.
+bool only_motion_changed(const DriverState& before, const DriverState& now) {
+  DriverState moved = now;
+  moved.pose(before.pose());
+  moved.battery(before.battery());
+  return same_state(before, moved);
+}
+
 std::string shorten(const std::string& text, std::size_t limit = 160) {
   if (text.size() <= limit) return text;
   return text.substr(0, limit - 3) + "...";
@@ -103,6 +111,17 @@ void AgentCore::on_driver_state(const DriverState& state) {
   const auto now = std::chrono::steady_clock::now();
   if (!driver_gone_ && driver_state_ && same_state(*driver_state_, state) &&
       now - last_published_ < std::chrono::seconds(1)) {
+    return;
+  }
+  // A moving robot's pose changes with every driver state (10 Hz from the
+  // simulated driver), and every reader of robot states (the task manager
+  // above all) gets each: 100 moving robots made 1 000 a second. A new pose
+  // alone goes out at most every moving_state_period; it is kept, so the
+  // next state written carries it: the one a finished step writes at once
+  // (publish_status), or the once-a-second refresh.
+  if (!driver_gone_ && driver_state_ && only_motion_changed(*driver_state_, state) &&
+      now - last_published_ < config_.moving_state_period) {
+    driver_state_ = state;
     return;
   }
   if (driver_gone_) spdlog::info("{}: its driver is back", config_.robot.name);

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <thread>
 
 #include "comuros/testing/isolation.h"
 #include "fake_ports.h"
@@ -149,7 +150,9 @@ TEST(AgentCore, DriverStatesWithOutOfRangeValuesAreDropped) {
   testing::FakeLlmPort llm({"go_to({4, 0})"});
   testing::FakeDriverPort driver;
   testing::RecordingOutputs outputs;
-  AgentCore agent(config(), llm, driver, outputs);
+  AgentConfig every_state = config();
+  every_state.moving_state_period = 0ms;  // the good state after the bad ones is a new pose
+  AgentCore agent(every_state, llm, driver, outputs);
   DriverState good = waffle_at(1.0);
   agent.on_driver_state(good);
   std::vector<DriverState> bad(6, good);
@@ -165,6 +168,38 @@ TEST(AgentCore, DriverStatesWithOutOfRangeValuesAreDropped) {
   good.pose().x(2.0);
   agent.on_driver_state(good);
   ASSERT_EQ(outputs.states_copy().size(), 2u);
+}
+
+// A moving robot's new poses go out at most every moving_state_period; any
+// other news at once, with the newest pose.
+TEST(AgentCore, AMovingRobotsPosesArePublishedAtMostEveryPeriodAndOtherNewsAtOnce) {
+  testing::FakeLlmPort llm({"go_to({4, 0})"});
+  testing::FakeDriverPort driver;
+  testing::RecordingOutputs outputs;
+  AgentConfig throttled = config();
+  throttled.moving_state_period = 1500ms;  // far longer than the calls below take
+  AgentCore agent(throttled, llm, driver, outputs);
+  agent.on_driver_state(waffle_at(1.0));
+  agent.on_driver_state(waffle_at(1.1));
+  agent.on_driver_state(waffle_at(1.2));
+  EXPECT_EQ(outputs.states_copy().size(), 1u);
+  DriverState loaded = waffle_at(1.3);
+  loaded.carrying({"green_object"});
+  agent.on_driver_state(loaded);  // it picked something up: at once
+  auto states = outputs.states_copy();
+  ASSERT_EQ(states.size(), 2u);
+  EXPECT_DOUBLE_EQ(states.back().pose().x(), 1.3);
+  ASSERT_EQ(states.back().carrying().size(), 1u);
+  DriverState moved = loaded;
+  moved.pose().x(1.4);
+  agent.on_driver_state(moved);
+  EXPECT_EQ(outputs.states_copy().size(), 2u);
+  std::this_thread::sleep_for(1600ms);
+  moved.pose().x(1.5);
+  agent.on_driver_state(moved);  // the period has passed
+  states = outputs.states_copy();
+  ASSERT_EQ(states.size(), 3u);
+  EXPECT_DOUBLE_EQ(states.back().pose().x(), 1.5);
 }
 
 // Without its driver the robot can do nothing: the agent says so (and keeps

@@ -30,6 +30,7 @@ class Answers {
           changed_.notify_all();
         }) {}
 
+  int matched_peers() const { return statuses_.matched_writers(); }
   std::set<std::string> answered(const std::string& id) {
     std::lock_guard<std::mutex> lock(mutex_);
     return answered_[id];
@@ -133,6 +134,13 @@ Expected<DdsBaseline> measure_dds_baseline(dds::Participant& participant, const 
   figures.dispatch_ms = bench::summarize(rounds);
   figures.dispatch_cpu_ms = options.rounds > 0 ? 1000.0 * cpu_seconds / options.rounds : 0.0;
   group.stop();
+  // The system starts next, on the same discovery server: not before every
+  // peer's leaving has reached this process (and so the server). A start
+  // overlapping 2N+4 departures lost participants to lease expiry at N = 100.
+  const auto left_by = Clock::now() + 30s;
+  while ((assignments.matched_readers() > 0 || answers.matched_peers() > 0) && Clock::now() < left_by) {
+    std::this_thread::sleep_for(50ms);
+  }
   return figures;
 }
 

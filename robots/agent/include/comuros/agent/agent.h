@@ -42,6 +42,9 @@ struct AgentConfig {
   RobotProfile robot;
   nlohmann::json world = nlohmann::json::object();  // world_context()
   SandboxLimits limits;
+  // A robot state whose only news is the pose (or battery) is published at
+  // most this often; 0: every driver state that changed.
+  std::chrono::milliseconds moving_state_period{250};
 };
 
 class AgentCore {
