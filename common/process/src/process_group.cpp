@@ -26,6 +26,10 @@ Expected<Child> ProcessGroup::start(const ChildSpec& spec) {
   if (!fs::exists(spec.executable)) {
     return make_error(ErrorCode::kNotFound, spec.executable.string() + ": no such executable (is the project built?)");
   }
+  if (spec.nice < 0 || spec.nice > 19) {
+    return make_error(ErrorCode::kInvalidArgument, spec.name + ": nice " + std::to_string(spec.nice) +
+                                                       " is out of range (0 to 19; a child cannot get a higher priority)");
+  }
   Child child;
   child.name = spec.name;
   std::string file_name = spec.name;
@@ -78,6 +82,7 @@ Expected<Child> ProcessGroup::start(const ChildSpec& spec) {
     sigprocmask(SIG_SETMASK, &none, nullptr);
     signal(SIGINT, SIG_DFL);
     signal(SIGTERM, SIG_DFL);
+    if (spec.nice > 0) (void)nice(spec.nice);  // only lowers the priority: no privilege needed
     execve(argv[0], argv.data(), envp.data());
     _exit(127);
   }

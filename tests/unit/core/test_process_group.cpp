@@ -3,9 +3,12 @@
 // without close-on-exec) held open by every child kept their ports taken.
 #include <gtest/gtest.h>
 #include <netinet/in.h>
+#include <sys/resource.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -51,6 +54,39 @@ TEST(ProcessGroup, AChildInheritsNoDescriptorButTheStandardThree) {
   for (int fd : {pipe_fds[0], pipe_fds[1], udp}) EXPECT_EQ(seen.count(std::to_string(fd)), 0u) << "fd " << fd << " leaked";
   // What the shell itself may hold open to list the directory is all there is besides.
   EXPECT_LE(seen.size(), 4u);
+}
+
+// A child can be started at a lower priority (a co-located robot process
+// under the coordinating services); a higher one is refused, clearly.
+TEST(ProcessGroup, AChildRunsAtTheNiceValueAskedForAndAHigherPriorityIsRefused) {
+  const fs::path dir = fs::temp_directory_path() / ("comuros-process-group-" + unique_id("t"));
+  std::string printed;
+  {
+    process::ProcessGroup group(dir);
+    process::ChildSpec spec{"niced", "/bin/sh", {"-c", "cut -d' ' -f19 /proc/$$/stat"}, {}};
+    spec.nice = 7;
+    auto child = group.start(spec);
+    ASSERT_TRUE(child) << child.error().message;
+    bool exited = false;
+    for (int i = 0; i < 500 && !exited; ++i) {
+      for (const auto& [name, status] : group.reap()) exited = exited || name == "niced";
+      if (!exited) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    ASSERT_TRUE(exited);
+    std::ifstream log(child->log);
+    std::getline(log, printed);
+    spec.name = "raised";
+    spec.nice = -5;
+    auto refused = group.start(spec);
+    ASSERT_FALSE(refused);
+    EXPECT_EQ(refused.error().code, ErrorCode::kInvalidArgument);
+    EXPECT_NE(refused.error().message.find("out of range"), std::string::npos) << refused.error().message;
+  }
+  std::error_code ignored;
+  fs::remove_all(dir, ignored);
+  errno = 0;
+  const int own = getpriority(PRIO_PROCESS, 0);
+  EXPECT_EQ(printed, std::to_string(std::min(own + 7, 19)));
 }
 
 }  // namespace

@@ -45,8 +45,8 @@ using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 
 constexpr const char* kUsage =
-    "--robots N [--idle-s S] [--timeout S] [--lease-ms MS] [--discovery-server] [--no-dds-baseline] [--logs DIR] "
-    "[--json FILE|-]";
+    "--robots N [--idle-s S] [--timeout S] [--lease-ms MS] [--discovery-server] [--no-dds-baseline] [--robot-nice N] "
+    "[--logs DIR] [--json FILE|-]";
 
 int usage_error(const std::string& message) { return bench_usage_error("scale", kUsage, message); }
 
@@ -140,21 +140,24 @@ std::string child_kind(const std::string& name) {
 
 int bench_scale(int argc, char** argv) {
   auto args = service::Args::parse(argc, argv,
-                                   {"robots", "idle-s", "timeout", "lease-ms", "discovery-server!", "no-dds-baseline!", "logs", "json"}, 3);
+                                   {"robots", "idle-s", "timeout", "lease-ms", "discovery-server!", "no-dds-baseline!", "robot-nice", "logs", "json"}, 3);
   if (!args) return usage_error(args.error().message);
   int robots = 0;
   double idle_s = 10.0, timeout_s = 180.0;
   int lease_ms = 0;  // 0: the participants' default (COMUROS_LEASE_MS or 2 s)
+  int robot_nice = 0;  // agents and drivers at a lower priority than the services (one host for all)
   try {
     robots = std::stoi(args->get("robots", "0"));
+    robot_nice = std::stoi(args->get("robot-nice", "0"));
     lease_ms = std::stoi(args->get("lease-ms", "0"));
     idle_s = std::stod(args->get("idle-s", "10"));
     timeout_s = std::stod(args->get("timeout", "180"));
   } catch (const std::exception&) {
-    return usage_error("--robots, --idle-s and --timeout take numbers");
+    return usage_error("--robots, --idle-s, --timeout, --lease-ms and --robot-nice take numbers");
   }
   if (robots < 1 || robots > 500) return usage_error("--robots N: a team of 1 to 500 robots is required");
   if (idle_s < 1.0) return usage_error("--idle-s: at least 1 s");
+  if (robot_nice < 0 || robot_nice > 19) return usage_error("--robot-nice: 0 to 19 (a lower priority only)");
   if (lease_ms != 0 && (lease_ms < 300 || lease_ms > 600000)) return usage_error("--lease-ms: 300 to 600000");
   const bool discovery_server = args->has("discovery-server");
   const auto timeout = std::chrono::milliseconds(static_cast<int64_t>(timeout_s * 1000));
@@ -223,7 +226,10 @@ int bench_scale(int argc, char** argv) {
   // (at most its --robot-wait, 10 s), so its answer to a probe sent at once
   // marks when it saw all N.
   const auto launch = Clock::now();
-  if (Status started = start_system(group, *scenario, system); !started) return fail(started.error().message, group);
+  for (process::ChildSpec& spec : system_specs(group.log_dir(), *scenario, system)) {
+    if (child_kind(spec.name) == "agents" || child_kind(spec.name) == "drivers") spec.nice = robot_nice;
+    if (auto started = group.start(spec); !started) return fail(started.error().message, group);
+  }
   const double spawn_ms = ms_between(launch, Clock::now());
   if (!commands.wait_for_readers(1, timeout)) return fail("the task manager's command reader never matched", group);
   auto probe = send("hello");
@@ -316,6 +322,7 @@ int bench_scale(int argc, char** argv) {
                  {"processes", group.children().size()},
                  {"discovery_server", discovery_server},
                  {"lease_ms", lease_ms != 0 ? lease_ms : static_cast<int>(options.lease.count())},
+                 {"robot_nice", robot_nice},
                  {"spawn_ms", spawn_ms},
                  {"discovery",
                   {{"task_manager_sees_all_ms", tm_sees_all_ms},
@@ -397,7 +404,8 @@ int bench_scale(int argc, char** argv) {
   for (const auto& [kind, percent] : idle_cpu.percent_by_kind) table.add({"  idle CPU " + kind, bench::fixed(percent, 1) + " %", "-", "-"});
   const std::string discovery = std::string(discovery_server ? "discovery server" : "multicast discovery") + ", lease " +
                                 std::to_string(options.lease.count()) + " ms";
-  const std::string out = "scale, " + std::to_string(robots) + " robots, builtin model, " + discovery + "; " +
+  const std::string out = "scale, " + std::to_string(robots) + " robots, builtin model, " + discovery +
+                          (robot_nice != 0 ? ", robots at nice " + std::to_string(robot_nice) : "") + "; " +
                           bench::describe(machine) + "\n" + table.render();
   return emit_result("scale", result, out, args->get("json"));
 }

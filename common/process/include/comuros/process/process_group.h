@@ -20,6 +20,7 @@ struct ChildSpec {
   std::filesystem::path executable;
   std::vector<std::string> args;
   std::map<std::string, std::string> env;    // added to (or replacing in) the parent's environment
+  int nice = 0;                               // added to the parent's nice value (0..19: a lower priority)
 };
 
 struct Child {
