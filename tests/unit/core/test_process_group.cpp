@@ -25,6 +25,16 @@ namespace {
 
 namespace fs = std::filesystem;
 
+bool exits_within_5_s(process::ProcessGroup& group, const std::string& child) {
+  for (int i = 0; i < 500; ++i) {
+    for (const auto& [name, status] : group.reap()) {
+      if (name == child) return true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
 TEST(ProcessGroup, AChildInheritsNoDescriptorButTheStandardThree) {
   int pipe_fds[2];
   ASSERT_EQ(pipe(pipe_fds), 0);  // no O_CLOEXEC, like Fast DDS's sockets
@@ -36,12 +46,7 @@ TEST(ProcessGroup, AChildInheritsNoDescriptorButTheStandardThree) {
     process::ProcessGroup group(dir);
     auto child = group.start({"fds", "/bin/sh", {"-c", "ls /proc/$$/fd"}, {}});
     ASSERT_TRUE(child) << child.error().message;
-    bool exited = false;
-    for (int i = 0; i < 500 && !exited; ++i) {
-      for (const auto& [name, status] : group.reap()) exited = exited || name == "fds";
-      if (!exited) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    ASSERT_TRUE(exited);
+    ASSERT_TRUE(exits_within_5_s(group, "fds"));
     std::ifstream log(child->log);
     for (std::string line; std::getline(log, line);) seen.insert(line);
   }
@@ -67,12 +72,7 @@ TEST(ProcessGroup, AChildRunsAtTheNiceValueAskedForAndAHigherPriorityIsRefused) 
     spec.nice = 7;
     auto child = group.start(spec);
     ASSERT_TRUE(child) << child.error().message;
-    bool exited = false;
-    for (int i = 0; i < 500 && !exited; ++i) {
-      for (const auto& [name, status] : group.reap()) exited = exited || name == "niced";
-      if (!exited) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    ASSERT_TRUE(exited);
+    ASSERT_TRUE(exits_within_5_s(group, "niced"));
     std::ifstream log(child->log);
     std::getline(log, printed);
     spec.name = "raised";
