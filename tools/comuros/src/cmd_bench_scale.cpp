@@ -140,7 +140,9 @@ std::string child_kind(const std::string& name) {
 
 int bench_scale(int argc, char** argv) {
   auto args = service::Args::parse(argc, argv,
-                                   {"robots", "idle-s", "timeout", "lease-ms", "discovery-server!", "no-dds-baseline!", "robot-nice", "logs", "json"}, 3);
+                                   {"robots", "idle-s", "timeout", "lease-ms", "discovery-server!", "no-dds-baseline!",
+                                    "robot-nice", "logs", "json"},
+                                   3);
   if (!args) return usage_error(args.error().message);
   int robots = 0;
   double idle_s = 10.0, timeout_s = 180.0;
