@@ -104,7 +104,11 @@ TEST(Crash, DriverKilledMidGoalFailsTheGoalCleanlyAndTheStepIsReplanned) {
   ASSERT_TRUE(run.start()) << run.dump();
   run.say("cmd-1", "waffle go to the bottle");
   ASSERT_TRUE(eventually([&] { return run.timeline.find("goal", "waffle", "go_to") >= 0; }, 30s)) << run.dump();
-  std::this_thread::sleep_for(run.random_delay(1500ms));
+  // The drive to the bottle (about 2.1 m at 0.5 m/s, time scale 3) takes at
+  // least 1.4 s of wall time: a kill within 0.9 s of the goal is mid-goal. (A
+  // 1.5 s window once killed the driver after the goal had ended.)
+  std::this_thread::sleep_for(run.random_delay(900ms));
+  ASSERT_LT(run.timeline.find("result", "waffle", "go_to"), 0) << "the goal ended before the kill\n" << run.dump();
   ASSERT_TRUE(run.kill_process("driver-sim/waffle"));
   const auto killed_at = std::chrono::steady_clock::now();
   // The agent notices its driver is gone (DDS lease, about 2 s) and fails the
