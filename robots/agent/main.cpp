@@ -18,7 +18,7 @@ namespace {
 constexpr const char* kUsage =
     "usage: comuros-robot-agent --scenario SPEC --robot NAME [--code-timeout-ms N] [--driver-timeout-ms N]\n"
     "       [--memory-mib N] [--instruction-budget N] [--program-timeout-s N] [--moving-state-ms N]\n"
-    "  --moving-state-ms  a moving robot's state (only its pose new) at most this often (default 250; 0 = every one)";
+    "  --moving-state-ms  a moving robot's state (only its pose new) at most this often (default 0 = every one)";
 
 bool parse_number(const std::string& text, long long min, long long max, long long& value) {
   try {
@@ -57,7 +57,7 @@ int body(int argc, char** argv) {
                             {"memory-mib", 8, 1, 1024, 0},
                             {"instruction-budget", 200000000, 1000, 100000000000LL, 0},
                             {"program-timeout-s", 1800, 1, 86400, 0},
-                            {"moving-state-ms", 250, 0, 10000, 0}};
+                            {"moving-state-ms", 0, 0, 10000, 0}};
   for (NumberOption& option : options) {
     option.value = option.fallback;
     if (args->has(option.name) &&

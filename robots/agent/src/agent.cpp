@@ -116,7 +116,7 @@ void AgentCore::on_driver_state(const DriverState& state) {
   // A moving robot's pose changes with every driver state (10 Hz from the
   // simulated driver), and every reader of robot states (the task manager
   // above all) gets each: 100 moving robots made 1 000 a second. A new pose
-  // alone goes out at most every moving_state_period; it is kept, so the
+  // alone goes out at most every moving_state_period (when set); it is kept, so the
   // next state written carries it: the one a finished step writes at once
   // (publish_status), or the once-a-second refresh.
   if (!driver_gone_ && driver_state_ && only_motion_changed(*driver_state_, state) &&

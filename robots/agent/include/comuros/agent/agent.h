@@ -43,8 +43,10 @@ struct AgentConfig {
   nlohmann::json world = nlohmann::json::object();  // world_context()
   SandboxLimits limits;
   // A robot state whose only news is the pose (or battery) is published at
-  // most this often; 0: every driver state that changed.
-  std::chrono::milliseconds moving_state_period{250};
+  // most this often; 0 (the default): every driver state that changed. Off by
+  // default: with 250 ms the multi-host rejoin test failed 2 CI runs of 4 and
+  // 1 local run of 4 (0 of 6 without); not understood yet (docs/multihost.md).
+  std::chrono::milliseconds moving_state_period{0};
 };
 
 class AgentCore {
