@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "bench_processes.h"
+#include "bench_registry.h"
 #include "comuros/bench/peer_topics.h"
 #include "comuros/bench/process_usage.h"
 #include "comuros/dds/reader.h"
@@ -17,8 +18,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
-
-double ms_since(Clock::time_point start) { return std::chrono::duration<double, std::milli>(Clock::now() - start).count(); }
 
 // Which peers answered which assignment id.
 class Answers {
@@ -79,7 +78,7 @@ Expected<DdsBaseline> measure_dds_baseline(dds::Participant& participant, const 
     auto started = group.start({peer, process::executable_dir() / "comuros-bench-peer", {"--name", peer}, options.child_env});
     if (!started) return started.error();
   }
-  figures.spawn_ms = ms_since(launch);
+  figures.spawn_ms = ms_between(launch, Clock::now());
   // Discovery: a probe to every peer, sent again every 200 ms to those that
   // have not answered (a volatile sample written before the peer's reader
   // accepted this writer is lost), until all did.
@@ -96,7 +95,7 @@ Expected<DdsBaseline> measure_dds_baseline(dds::Participant& participant, const 
     }
     answers.wait(probe, peers.size(), 200ms);
   }
-  figures.all_answered_ms = ms_since(launch);
+  figures.all_answered_ms = ms_between(launch, Clock::now());
 
   std::vector<process::Child> measured = group.children();
   measured.insert(measured.end(), options.shared.begin(), options.shared.end());
@@ -105,7 +104,7 @@ Expected<DdsBaseline> measure_dds_baseline(dds::Participant& participant, const 
   const auto idle_before = cpu_seconds_now(measured);
   const auto idle_start = Clock::now();
   std::this_thread::sleep_for(options.idle_window);
-  figures.idle_window_s = ms_since(idle_start) / 1000.0;
+  figures.idle_window_s = ms_between(idle_start, Clock::now()) / 1000.0;
   figures.idle_cpu_percent = cpu_since(measured, idle_before, figures.idle_window_s, any_kind).percent;
   std::vector<double> rss;
   for (const process::Child& child : group.children()) {
@@ -127,7 +126,7 @@ Expected<DdsBaseline> measure_dds_baseline(dds::Participant& participant, const 
                                                  std::to_string(answers.answered(id).size()) + " of " +
                                                  std::to_string(options.addressed.size()) + " DDS peers answered within 10 s");
     }
-    rounds.push_back(ms_since(start));
+    rounds.push_back(ms_between(start, Clock::now()));
     cpu_seconds += cpu_since(measured, cpu_before, 1.0, any_kind).seconds;
     std::this_thread::sleep_for(200ms);  // acknowledgements and heartbeats of the round settle
   }

@@ -209,11 +209,12 @@ int bench_scale(int argc, char** argv) {
   child_env.insert(discovery_env.begin(), discovery_env.end());
   if (lease_ms != 0) child_env["COMUROS_LEASE_MS"] = std::to_string(lease_ms);
   SystemOptions system{(*dir / "scenario.json").string(), "builtin", child_env, "", {}};
+  std::vector<process::ChildSpec> system_children = system_specs(group.log_dir(), *scenario, system);
   std::optional<DdsBaseline> baseline;
   if (!args->has("no-dds-baseline")) {
     DdsBaselineOptions baseline_options;
     baseline_options.addressed = scenario->robot_names();
-    baseline_options.other_peers = static_cast<int>(system_specs(group.log_dir(), *scenario, system).size()) - robots;
+    baseline_options.other_peers = static_cast<int>(system_children.size()) - robots;
     baseline_options.idle_window = std::chrono::milliseconds(static_cast<int64_t>(idle_s * 1000));
     baseline_options.timeout = timeout;
     baseline_options.child_env = child_env;
@@ -228,7 +229,7 @@ int bench_scale(int argc, char** argv) {
   // (at most its --robot-wait, 10 s), so its answer to a probe sent at once
   // marks when it saw all N.
   const auto launch = Clock::now();
-  for (process::ChildSpec& spec : system_specs(group.log_dir(), *scenario, system)) {
+  for (process::ChildSpec& spec : system_children) {
     if (child_kind(spec.name) == "agents" || child_kind(spec.name) == "drivers") spec.nice = robot_nice;
     if (auto started = group.start(spec); !started) return fail(started.error().message, group);
   }
