@@ -143,7 +143,7 @@ TEST_F(BenchSmoke, LatencyMeasuresCommandEventAndRawHop) {
 }
 
 TEST_F(BenchSmoke, ScaleStartsATeamAndDispatchesToAll) {
-  const json result = bench("scale", {"--robots", "3", "--idle-s", "2", "--timeout", "40"});
+  const json result = bench("scale", {"--robots", "3", "--rounds", "2", "--idle-s", "2", "--timeout", "40"});
   expect_machine(result);
   EXPECT_EQ(result["robots"], 3);
   EXPECT_EQ(result["processes"], 10);  // 3 agents, 3 drivers, world, gateway, classifier, task manager
@@ -154,6 +154,15 @@ TEST_F(BenchSmoke, ScaleStartsATeamAndDispatchesToAll) {
   EXPECT_GE(result["idle"]["cpu_percent_of_one_core"].get<double>(), 0.0);
   EXPECT_TRUE(result["dispatch_to_all"]["all_in_progress"].get<bool>()) << result.dump();
   EXPECT_GT(result["dispatch_to_all"]["all_in_progress_ms"].get<double>(), 0.0);
+  // Two rounds, the second from where the first left the robots.
+  EXPECT_EQ(result["dispatch_to_all"]["rounds_measured"], 2) << result.dump();
+  ASSERT_EQ(result["dispatch_to_all"]["per_round"].size(), 2u);
+  EXPECT_EQ(result["dispatch_to_all"]["all_in_progress_ms_over_rounds"]["n"], 2);
+  for (const json& round : result["dispatch_to_all"]["per_round"]) {
+    EXPECT_EQ(round["robots_in_progress"], 3) << round.dump();
+    EXPECT_GT(round["plan_ms"].get<double>(), 0.0) << round.dump();
+  }
+  EXPECT_EQ(result["dispatch_to_all"]["in_progress_ms"]["n"], 6);
   // The raw DDS baseline: as many bare peers as the system's processes, each answered.
   const json& dds = result["dds_baseline"];
   EXPECT_EQ(dds["processes"], 10) << result.dump();
@@ -166,7 +175,7 @@ TEST_F(BenchSmoke, ScaleStartsATeamAndDispatchesToAll) {
 
 TEST_F(BenchSmoke, ScaleRunsWithADiscoveryServer) {
   const json result =
-      bench("scale", {"--robots", "2", "--idle-s", "2", "--timeout", "40", "--discovery-server", "--lease-ms", "4000"});
+      bench("scale", {"--robots", "2", "--rounds", "1", "--idle-s", "2", "--timeout", "40", "--discovery-server", "--lease-ms", "4000"});
   EXPECT_TRUE(result["discovery_server"].get<bool>());
   EXPECT_EQ(result["lease_ms"], 4000);
   EXPECT_EQ(result["processes"], 9);  // the server, 2 agents, 2 drivers and the four services

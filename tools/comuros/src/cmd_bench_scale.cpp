@@ -6,8 +6,10 @@
 //    and launch -> this process has seen every service ready and every robot;
 //  - idle: CPU of all children over a quiet window (% of one core), and RSS
 //    per agent and per driver (VmRSS);
-//  - dispatch to all: one command giving every robot a step -> every robot
-//    reported IN_PROGRESS (and the first driver goal of each robot);
+//  - dispatch to all, over --rounds rounds (p50 and spread): one command
+//    giving every robot a short hop -> every robot reported IN_PROGRESS (and
+//    the first driver goal of each robot); the next round starts once every
+//    robot finished its hop;
 //  - first, the same figures for bare DDS participants, as many as the
 //    system's processes (bench_dds_baseline.h), unless --no-dds-baseline.
 #include <algorithm>
@@ -45,7 +47,7 @@ using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 
 constexpr const char* kUsage =
-    "--robots N [--idle-s S] [--timeout S] [--lease-ms MS] [--discovery-server] [--no-dds-baseline] [--robot-nice N] "
+    "--robots N [--rounds R] [--idle-s S] [--timeout S] [--lease-ms MS] [--discovery-server] [--no-dds-baseline] [--robot-nice N] "
     "[--logs DIR] [--json FILE|-]";
 
 int usage_error(const std::string& message) { return bench_usage_error("scale", kUsage, message); }
@@ -62,6 +64,7 @@ class FirstArrivals {
   FirstArrivals(dds::Participant& participant, const std::vector<std::string>& robots)
       : statuses_(participant, topics::kTaskStatus, [this](const TaskStatus& status) {
           if (status.state() == TASK_IN_PROGRESS) note(in_progress_, status.robot());
+          if (status.state() != TASK_IN_PROGRESS && status.state() != TASK_PENDING) note(finished_, status.robot());
         }),
         assignments_(participant, topics::kTaskAssignment,
                      [this](const TaskAssignment& assignment) { note(assigned_, assignment.robot()); }),
@@ -83,6 +86,7 @@ class FirstArrivals {
     std::lock_guard<std::mutex> lock(mutex_);
     since_ = since;
     in_progress_.clear();
+    finished_.clear();
     assigned_.clear();
     goals_at_.clear();
     planned_at_.reset();
@@ -99,6 +103,11 @@ class FirstArrivals {
     std::unique_lock<std::mutex> lock(mutex_);
     changed_.wait_for(lock, timeout, [&] { return in_progress_.size() >= count; });
     return in_progress_;
+  }
+  // Waits until `count` robots ended their step (any final state); false on timeout.
+  bool wait_finished(size_t count, std::chrono::milliseconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    return changed_.wait_for(lock, timeout, [&] { return finished_.size() >= count; });
   }
   std::map<std::string, Clock::time_point> goals() {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -122,7 +131,7 @@ class FirstArrivals {
   std::mutex mutex_;
   std::condition_variable changed_;
   std::optional<Clock::time_point> since_;
-  std::map<std::string, Clock::time_point> in_progress_, assigned_, goals_at_;
+  std::map<std::string, Clock::time_point> in_progress_, finished_, assigned_, goals_at_;
   std::optional<Clock::time_point> planned_at_;
   double planner_s_ = 0.0;
   dds::Reader<TaskStatus> statuses_;
@@ -138,26 +147,45 @@ std::string child_kind(const std::string& name) {
   return name;
 }
 
+// One round of the dispatch: what the bench saw after one command.
+struct RoundFigures {
+  size_t robots_in_progress = 0;
+  double all_in_progress_ms = 0.0;   // the last robot's IN_PROGRESS (complete rounds only)
+  double plan_ms = -1.0;             // the planner's reply seen here; -1: not seen
+  double planner_model_ms = -1.0;    // of which the model's own time
+  double after_plan_ms = 0.0;        // the planner's reply -> the last IN_PROGRESS
+  double window_s = 0.0;
+  CpuUse cpu;                        // every child, command -> last IN_PROGRESS
+  std::vector<double> in_progress_ms, goal_ms, assigned_ms, reaction_ms;  // per robot
+  std::string answer;
+};
+
+// Each round's hop, out along both axes and back (m): longer than the goal
+// tolerance (0.3 m), so that no robot is already there.
+constexpr double kHop = 0.5;
+
 int bench_scale(int argc, char** argv) {
   auto args = service::Args::parse(argc, argv,
-                                   {"robots", "idle-s", "timeout", "lease-ms", "discovery-server!", "no-dds-baseline!",
-                                    "robot-nice", "logs", "json"},
+                                   {"robots", "rounds", "idle-s", "timeout", "lease-ms", "discovery-server!",
+                                    "no-dds-baseline!", "robot-nice", "logs", "json"},
                                    3);
   if (!args) return usage_error(args.error().message);
-  int robots = 0;
+  int robots = 0, rounds = 5;
   double idle_s = 10.0, timeout_s = 180.0;
   int lease_ms = 0;  // 0: the participants' default (COMUROS_LEASE_MS or 2 s)
   int robot_nice = 0;  // agents and drivers at a lower priority than the services (one host for all)
   try {
     robots = std::stoi(args->get("robots", "0"));
+    rounds = std::stoi(args->get("rounds", "5"));
     robot_nice = std::stoi(args->get("robot-nice", "0"));
     lease_ms = std::stoi(args->get("lease-ms", "0"));
     idle_s = std::stod(args->get("idle-s", "10"));
     timeout_s = std::stod(args->get("timeout", "180"));
   } catch (const std::exception&) {
-    return usage_error("--robots, --idle-s, --timeout, --lease-ms and --robot-nice take numbers");
+    return usage_error("--robots, --rounds, --idle-s, --timeout, --lease-ms and --robot-nice take numbers");
   }
   if (robots < 1 || robots > 500) return usage_error("--robots N: a team of 1 to 500 robots is required");
+  if (rounds < 1 || rounds > 50) return usage_error("--rounds: 1 to 50 dispatch rounds");
   if (idle_s < 1.0) return usage_error("--idle-s: at least 1 s");
   if (robot_nice < 0 || robot_nice > 19) return usage_error("--robot-nice: 0 to 19 (a lower priority only)");
   if (lease_ms != 0 && (lease_ms < 300 || lease_ms > 600000)) return usage_error("--lease-ms: 300 to 600000");
@@ -277,48 +305,111 @@ int bench_scale(int argc, char** argv) {
     else services_rss[child.name] = mb;
   }
 
-  // Dispatch to all: one command, one clause per robot.
-  std::string text;
-  for (const scenario::RobotSpec& robot : scenario->robots) text += (text.empty() ? "" : "; ") + robot.name + " go to dock_1";
-  arrivals.start(Clock::now());
-  const auto dispatch_cpu_before = cpu_seconds_now(group.children());
-  const auto dispatch_start = Clock::now();
-  auto dispatch = send(text);
-  if (!dispatch) return fail(dispatch.error().message, group);
-  const auto in_progress = arrivals.wait_in_progress(static_cast<size_t>(robots), timeout);
-  // How busy the machine was meanwhile: a dispatch slower than its CPU over
-  // two cores waits on something; one close to it is compute-bound.
-  const double dispatch_window_s = ms_between(dispatch_start, Clock::now()) / 1000.0;
-  const CpuUse dispatch_cpu = cpu_since(group.children(), dispatch_cpu_before, dispatch_window_s, child_kind);
-  const auto goals = arrivals.goals();
-  const auto assignments = arrivals.assignments();
-  std::vector<double> in_progress_ms, goal_ms, assigned_ms;
-  for (const auto& [robot, at] : in_progress) in_progress_ms.push_back(ms_between(dispatch_start, at));
-  for (const auto& [robot, at] : goals) goal_ms.push_back(ms_between(dispatch_start, at));
-  for (const auto& [robot, at] : assignments) assigned_ms.push_back(ms_between(dispatch_start, at));
-  const std::optional<ChatRecord> dispatch_answer = answer_to(dispatch->id());
-  const auto planned = arrivals.planned();
-  // Dispatch splits in two: the plan (the command to the task manager, its
-  // planning request, the model, the reply), and what the system does with
-  // it (checks, assignments, each agent's program, IN_PROGRESS back).
-  const double plan_ms = planned ? ms_between(dispatch_start, planned->first) : -1.0;
-  const double planner_model_ms = planned ? planned->second * 1000.0 : -1.0;
-  std::vector<double> after_plan, assignment_to_in_progress;
-  if (planned) {
-    for (const auto& [robot, at] : in_progress) after_plan.push_back(ms_between(planned->first, at));
-  }
-  for (const auto& [robot, at] : in_progress) {
-    if (const auto assigned = assignments.find(robot); assigned != assignments.end()) {
-      assignment_to_in_progress.push_back(ms_between(assigned->second, at));
+  // Dispatch to all, `rounds` times: one command with one clause per robot,
+  // a short hop (0.7 m, about 3.5 s at 0.2 m/s) out and back in turn, so
+  // every round starts from idle robots; the next round waits until every
+  // robot ended its step and the world is quiet again.
+  std::vector<RoundFigures> measured_rounds;
+  for (int round = 0; round < rounds; ++round) {
+    const double offset = round % 2 == 0 ? kHop : 0.0;
+    std::string text;
+    for (const scenario::RobotSpec& robot : scenario->robots) {
+      text += (text.empty() ? "" : "; ") + robot.name + " go to (" + bench::fixed(robot.start[0] + offset, 1) + ", " +
+              bench::fixed(robot.start[1] + offset, 1) + ")";
+    }
+    arrivals.start(Clock::now());
+    const auto cpu_before = cpu_seconds_now(group.children());
+    const auto round_start = Clock::now();
+    auto dispatch = send(text);
+    if (!dispatch) return fail(dispatch.error().message, group);
+    const auto in_progress = arrivals.wait_in_progress(static_cast<size_t>(robots), timeout);
+    // How busy the machine was meanwhile: a dispatch slower than its CPU over
+    // two cores waits on something; one close to it is compute-bound.
+    RoundFigures figures;
+    figures.window_s = ms_between(round_start, Clock::now()) / 1000.0;
+    figures.cpu = cpu_since(group.children(), cpu_before, figures.window_s, child_kind);
+    figures.robots_in_progress = in_progress.size();
+    const auto assignments = arrivals.assignments();
+    for (const auto& [robot, at] : in_progress) {
+      figures.in_progress_ms.push_back(ms_between(round_start, at));
+      figures.all_in_progress_ms = std::max(figures.all_in_progress_ms, ms_between(round_start, at));
+      if (const auto assigned = assignments.find(robot); assigned != assignments.end()) {
+        figures.reaction_ms.push_back(ms_between(assigned->second, at));
+      }
+    }
+    for (const auto& [robot, at] : arrivals.goals()) figures.goal_ms.push_back(ms_between(round_start, at));
+    for (const auto& [robot, at] : assignments) figures.assigned_ms.push_back(ms_between(round_start, at));
+    // The plan (the command to the task manager, its planning request, the
+    // model, the reply), and what the system does with it (checks,
+    // assignments, each agent's program, IN_PROGRESS back).
+    if (const auto planned = arrivals.planned()) {
+      figures.plan_ms = ms_between(round_start, planned->first);
+      figures.planner_model_ms = planned->second * 1000.0;
+      for (const auto& [robot, at] : in_progress) {
+        figures.after_plan_ms = std::max(figures.after_plan_ms, ms_between(planned->first, at));
+      }
+    }
+    if (const std::optional<ChatRecord> answer = answer_to(dispatch->id())) figures.answer = answer->text.substr(0, 300);
+    const bool complete = figures.robots_in_progress == static_cast<size_t>(robots);
+    measured_rounds.push_back(std::move(figures));
+    if (!complete) break;  // a robot never took its step: the next round would not start from idle
+    if (round + 1 < rounds) {
+      if (!arrivals.wait_finished(static_cast<size_t>(robots), timeout)) {
+        return fail("round " + std::to_string(round + 1) + ": not every robot finished its hop within the timeout", group);
+      }
+      std::this_thread::sleep_for(1s);  // the last states and the world's final samples
     }
   }
-  const bench::Summary after = bench::summarize(after_plan), assigned = bench::summarize(assigned_ms),
-                       agent_reaction = bench::summarize(assignment_to_in_progress);
   group.stop();
 
-  const bench::Summary agents = bench::summarize(agent_rss_mb), drivers = bench::summarize(driver_rss_mb),
-                       progress = bench::summarize(in_progress_ms), first_goals = bench::summarize(goal_ms);
-  const bool all_in_progress = in_progress.size() == static_cast<size_t>(robots);
+  const bench::Summary agents = bench::summarize(agent_rss_mb), drivers = bench::summarize(driver_rss_mb);
+  // Over the rounds: each round's figure once (p50 and spread); per robot:
+  // every robot of every round.
+  std::vector<double> round_all_ms, round_plan_ms, round_model_ms, round_after_plan_ms, round_cpu_ms, round_cpu_percent,
+      round_window_s, in_progress_ms, goal_ms, assigned_ms, reaction_ms;
+  std::map<std::string, double> cpu_by_kind;  // mean over the rounds
+  json per_round = json::array();
+  bool all_in_progress = static_cast<int>(measured_rounds.size()) == rounds;
+  for (const RoundFigures& figures : measured_rounds) {
+    const bool complete = figures.robots_in_progress == static_cast<size_t>(robots);
+    all_in_progress = all_in_progress && complete;
+    if (complete) round_all_ms.push_back(figures.all_in_progress_ms);
+    if (figures.plan_ms >= 0.0) {
+      round_plan_ms.push_back(figures.plan_ms);
+      round_model_ms.push_back(figures.planner_model_ms);
+      if (complete) round_after_plan_ms.push_back(figures.after_plan_ms);
+    }
+    round_cpu_ms.push_back(figures.cpu.seconds * 1000.0);
+    round_cpu_percent.push_back(figures.cpu.percent);
+    round_window_s.push_back(figures.window_s);
+    for (const auto& [kind, percent] : figures.cpu.percent_by_kind) {
+      cpu_by_kind[kind] += percent / static_cast<double>(measured_rounds.size());
+    }
+    auto append = [](std::vector<double>& to, const std::vector<double>& from) { to.insert(to.end(), from.begin(), from.end()); };
+    append(in_progress_ms, figures.in_progress_ms);
+    append(goal_ms, figures.goal_ms);
+    append(assigned_ms, figures.assigned_ms);
+    append(reaction_ms, figures.reaction_ms);
+    per_round.push_back({{"robots_in_progress", figures.robots_in_progress},
+                         {"all_in_progress_ms", complete ? figures.all_in_progress_ms : -1.0},
+                         {"plan_ms", figures.plan_ms},
+                         {"after_plan_all_in_progress_ms", complete ? figures.after_plan_ms : -1.0},
+                         {"cpu_ms", figures.cpu.seconds * 1000.0},
+                         {"cpu_percent_of_one_core", figures.cpu.percent}});
+  }
+  const bench::Summary rounds_all = bench::summarize(round_all_ms), rounds_plan = bench::summarize(round_plan_ms),
+                       rounds_model = bench::summarize(round_model_ms),
+                       rounds_after = bench::summarize(round_after_plan_ms), rounds_cpu = bench::summarize(round_cpu_ms),
+                       rounds_cpu_percent = bench::summarize(round_cpu_percent),
+                       rounds_window = bench::summarize(round_window_s), progress = bench::summarize(in_progress_ms),
+                       first_goals = bench::summarize(goal_ms), assigned = bench::summarize(assigned_ms),
+                       agent_reaction = bench::summarize(reaction_ms);
+  const size_t fewest_in_progress =
+      measured_rounds.empty() ? 0
+                              : std::min_element(measured_rounds.begin(), measured_rounds.end(),
+                                                 [](const RoundFigures& a, const RoundFigures& b) {
+                                                   return a.robots_in_progress < b.robots_in_progress;
+                                                 })->robots_in_progress;
   json result = {{"benchmark", "scale"},
                  {"machine", bench::to_json(machine)},
                  {"robots", robots},
@@ -334,26 +425,33 @@ int bench_scale(int argc, char** argv) {
                  {"idle", {{"window_s", idle_window_s}, {"cpu_percent_of_one_core", idle_cpu.percent}, {"cpu_percent_by_kind", idle_cpu.percent_by_kind}}},
                  {"rss_mb", {{"agent", bench::to_json(agents)}, {"driver", bench::to_json(drivers)}, {"services", services_rss}}},
                  {"dispatch_to_all",
-                  {{"robots_in_progress", in_progress.size()},
+                  {{"rounds", rounds},
+                   {"rounds_measured", measured_rounds.size()},
+                   {"robots_in_progress", fewest_in_progress},
                    {"all_in_progress", all_in_progress},
-                   {"all_in_progress_ms", all_in_progress ? progress.max : -1.0},
+                   // p50 over the rounds of each round's last IN_PROGRESS
+                   {"all_in_progress_ms", all_in_progress ? rounds_all.p50 : -1.0},
+                   {"all_in_progress_ms_over_rounds", bench::to_json(rounds_all)},
                    {"in_progress_ms", bench::to_json(progress)},
                    {"first_driver_goal_ms", bench::to_json(first_goals)},
                    {"assignment_seen_ms", bench::to_json(assigned)},
                    {"assignment_to_in_progress_ms", bench::to_json(agent_reaction)},
-                   {"window_s", dispatch_window_s},
-                   {"cpu_percent_of_one_core", dispatch_cpu.percent},
-                   {"cpu_percent_by_kind", dispatch_cpu.percent_by_kind},
-                   {"plan_ms", plan_ms},
-                   {"planner_model_ms", planner_model_ms},
-                   {"after_plan_all_in_progress_ms", all_in_progress && planned ? after.max : -1.0},
-                   {"answer", dispatch_answer ? dispatch_answer->text.substr(0, 300) : ""}}},
+                   {"window_s", rounds_window.p50},
+                   {"cpu_percent_of_one_core", rounds_cpu_percent.p50},
+                   {"cpu_percent_by_kind", cpu_by_kind},
+                   {"cpu_ms", rounds_cpu.p50},
+                   {"cpu_ms_over_rounds", bench::to_json(rounds_cpu)},
+                   {"plan_ms", rounds_plan.n > 0 ? rounds_plan.p50 : -1.0},
+                   {"planner_model_ms", rounds_model.n > 0 ? rounds_model.p50 : -1.0},
+                   {"after_plan_all_in_progress_ms", all_in_progress && rounds_after.n > 0 ? rounds_after.p50 : -1.0},
+                   {"per_round", per_round},
+                   {"answer", measured_rounds.empty() ? "" : measured_rounds.front().answer}}},
                  {"targets_at_100",
                   {{"discovery_s", 10}, {"dispatch_to_all_ms", 200}, {"rss_per_agent_mb", 25}, {"idle_cpu_percent", 5}}}};
   if (!tm_missing.empty()) result["discovery"]["task_manager_message"] = tm_missing;
 
   // The same figure for bare DDS with as many processes, and the ratio.
-  const double dispatch_cpu_ms = dispatch_cpu.seconds * 1000.0;
+  const double dispatch_cpu_ms = rounds_cpu.p50;
   if (baseline) {
     result["dds_baseline"] = {{"processes", baseline->processes},
                               {"spawn_ms", baseline->spawn_ms},
@@ -364,11 +462,10 @@ int bench_scale(int argc, char** argv) {
                               {"dispatch_cpu_ms", baseline->dispatch_cpu_ms}};
     auto ratio = [](double ours, double dds) { return dds > 0.0 && ours >= 0.0 ? ours / dds : -1.0; };
     result["vs_dds"] = {{"discovery", ratio(tm_sees_all_ms, baseline->all_answered_ms)},
-                        {"dispatch_to_all", ratio(all_in_progress ? progress.max : -1.0, baseline->dispatch_ms.p50)},
+                        {"dispatch_to_all", ratio(all_in_progress ? rounds_all.p50 : -1.0, baseline->dispatch_ms.p50)},
                         {"dispatch_cpu", ratio(dispatch_cpu_ms, baseline->dispatch_cpu_ms)},
                         {"idle_cpu", ratio(idle_cpu.percent, baseline->idle_cpu_percent)}};
   }
-  result["dispatch_to_all"]["cpu_ms"] = dispatch_cpu_ms;
   auto dds_cell = [&](const std::function<std::string(const DdsBaseline&)>& cell) {
     return baseline ? cell(*baseline) : std::string("-");
   };
@@ -381,20 +478,29 @@ int bench_scale(int argc, char** argv) {
   table.add({"  of which spawning", bench::fixed(spawn_ms / 1000.0, 2) + " s",
              dds_cell([](const DdsBaseline& b) { return bench::fixed(b.spawn_ms / 1000.0, 2) + " s"; }), "-"});
   table.add({"all services + robots ready", bench::fixed(all_ready_ms / 1000.0, 2) + " s", "-", "-"});
-  table.add({"dispatch to all IN_PROGRESS", all_in_progress ? bench::fixed(progress.max, 1) + " ms" : std::to_string(in_progress.size()) + "/" + std::to_string(robots) + " robots",
+  const std::string rounds_note = " (p50 of " + std::to_string(rounds_all.n) + " rounds, " +
+                                  bench::fixed(rounds_all.min, 0) + "-" + bench::fixed(rounds_all.max, 0) + ")";
+  table.add({"dispatch to all IN_PROGRESS",
+             all_in_progress ? bench::fixed(rounds_all.p50, 1) + " ms" + rounds_note
+                             : std::to_string(fewest_in_progress) + "/" + std::to_string(robots) + " robots in a round",
              dds_cell([](const DdsBaseline& b) {
                return bench::fixed(b.dispatch_ms.p50, 1) + " ms (p50 of " + std::to_string(b.dispatch_ms.n) + ", max " +
                       bench::fixed(b.dispatch_ms.max, 1) + ")";
              }),
              "< 200 ms"});
+  if (measured_rounds.size() > 1 && measured_rounds.front().robots_in_progress == static_cast<size_t>(robots)) {
+    // The first command after start-up also pays for first use (the
+    // gateway's and task manager's first plan, lazily bound code): shown apart.
+    table.add({"  first round", bench::fixed(measured_rounds.front().all_in_progress_ms, 1) + " ms", "-", "-"});
+  }
   table.add({"  median robot IN_PROGRESS", bench::fixed(progress.p50, 1) + " ms", "-", "-"});
-  table.add({"  of which the plan (model)", bench::fixed(plan_ms, 1) + " ms (" + bench::fixed(planner_model_ms, 1) + " ms)", "-", "-"});
-  table.add({"  after the plan, all IN_PROGRESS", all_in_progress && planned ? bench::fixed(after.max, 1) + " ms" : "-", "-", "-"});
+  table.add({"  of which the plan (model)", bench::fixed(rounds_plan.p50, 1) + " ms (" + bench::fixed(rounds_model.p50, 1) + " ms)", "-", "-"});
+  table.add({"  after the plan, all IN_PROGRESS", all_in_progress && rounds_after.n > 0 ? bench::fixed(rounds_after.p50, 1) + " ms" : "-", "-", "-"});
   table.add({"  assignments seen p50/max", bench::fixed(assigned.p50, 1) + " / " + bench::fixed(assigned.max, 1) + " ms", "-", "-"});
   table.add({"  assignment -> IN_PROGRESS p50/max", bench::fixed(agent_reaction.p50, 1) + " / " + bench::fixed(agent_reaction.max, 1) + " ms", "-", "-"});
-  table.add({"  CPU meanwhile", bench::fixed(dispatch_cpu.percent, 0) + " % of one core, " + bench::fixed(dispatch_cpu_ms, 0) + " ms",
+  table.add({"  CPU meanwhile", bench::fixed(rounds_cpu_percent.p50, 0) + " % of one core, " + bench::fixed(dispatch_cpu_ms, 0) + " ms",
              dds_cell([](const DdsBaseline& b) { return bench::fixed(b.dispatch_cpu_ms, 0) + " ms per round"; }), "-"});
-  for (const auto& [kind, percent] : dispatch_cpu.percent_by_kind) {
+  for (const auto& [kind, percent] : cpu_by_kind) {
     if (percent >= 1.0) table.add({"    " + kind, bench::fixed(percent, 0) + " %", "-", "-"});
   }
   table.add({"  first driver goal p50/max", bench::fixed(first_goals.p50, 1) + " / " + bench::fixed(first_goals.max, 1) + " ms", "-", "-"});
