@@ -54,9 +54,12 @@ Planner::MissionView mission_view(const Mission& mission) {
   Planner::MissionView view;
   for (const Goal& goal : mission.goals()) {
     const TaskState state = mission.goal_state(goal.id);
-    if (state == TASK_COMPLETED || state == TASK_CANCELLED || goal.infeasible) continue;
+    if (state == TASK_COMPLETED || state == TASK_CANCELLED) continue;
+    // A goal found infeasible is still one of the mission's (the context
+    // shows it unfinished): a replan once its robot is back gives it steps,
+    // which may "resume" it. There is nothing of it to resume by default.
     view.existing_goals.insert(goal.id);
-    if (goal.assignees.size() == 1) view.resumable[goal.assignees.front()] = goal.id;
+    if (goal.assignees.size() == 1 && !goal.infeasible) view.resumable[goal.assignees.front()] = goal.id;
   }
   for (const Step& step : mission.steps()) view.existing_steps.insert(step.id);
   return view;

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <deque>
+#include <functional>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -29,6 +30,8 @@ struct ScriptedPorts : BrainPorts {
   std::vector<Plan> plans;
 
   std::deque<LlmReply> full_replies;  // answered before `replies` (failures, attempts, retries)
+  // When set, answers once the scripts are used up (the builtin planner: builtin_rounds.h).
+  std::function<Expected<LlmReply>(const LlmRequest&)> model;
 
   Expected<LlmReply> ask_model(const LlmRequest& request, std::chrono::milliseconds) override {
     requests.push_back(request);
@@ -38,6 +41,7 @@ struct ScriptedPorts : BrainPorts {
       return scripted;
     }
     LlmReply reply;
+    if (replies.empty() && model) return model(request);
     if (replies.empty()) {
       reply.ok(false);
       reply.error("no scripted reply left");

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "brain_fixture.h"
+#include "builtin_rounds.h"
 
 namespace comuros::task_manager {
 namespace {
@@ -18,6 +19,27 @@ RobotState unavailable(const std::string& robot) {
   state.mode("offline");
   state.available(false);
   return state;
+}
+
+// Found by the multi-host rejoin test: a command for a robot whose return the
+// task manager had not heard of yet was infeasible ("robot_dog is not
+// available"); when the robot was back the builtin planner gave the goal a
+// step that resumes it (a goal without steps counts as resumable), and the
+// plan check refused it: an infeasible goal was not in the mission's
+// unfinished goals, although the planning context showed it as one.
+TEST_F(Fixture, TheBuiltinPlannerReplansAGoalInfeasibleWhileItsRobotWasAwayWhenTheRobotIsBack) {
+  ports.model = testing::builtin;
+  report_robot_states();
+  brain->on_robot_gone("robot_dog");  // idle: nothing to replan
+  brain->on_robot_state(unavailable("robot_dog"));
+  say("c1", "robot_dog go to the bottle");
+  ASSERT_EQ(ports.requests.size(), 1u) << ports.chat_dump();
+  EXPECT_TRUE(ports.said("wait for robot_dog to be available again")) << ports.chat_dump();
+  report_robot_states();  // robot_dog is back
+  EXPECT_TRUE(ports.said("Robot robot_dog is back; replanning the failed goal(s) g1")) << ports.chat_dump();
+  EXPECT_FALSE(ports.said("could not make a valid plan")) << ports.chat_dump();
+  ASSERT_FALSE(ports.assigned("robot_dog").empty()) << ports.chat_dump();
+  EXPECT_NE(ports.assigned("robot_dog").back().find("go to bottle"), std::string::npos) << ports.chat_dump();
 }
 
 // Round 12: robot_dog's agent was killed while it had nothing to do (so it was not
