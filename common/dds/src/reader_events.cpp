@@ -66,6 +66,13 @@ void ReaderEvents::on_subscription_matched(fdds::DataReader*, const fdds::Subscr
   if (change == 0) change = status.current_count_change;  // not expected: callbacks change the count by one
   if (change < 0) push(status.last_publication_handle, false);
   if (change > 0) push(status.last_publication_handle, true);
+  std::lock_guard<std::mutex> lock(observer_mutex_);  // observe_matches({}) waits for this call
+  if (match_observer_) match_observer_();
+}
+
+void ReaderEvents::observe_matches(std::function<void()> observer) {
+  std::lock_guard<std::mutex> lock(observer_mutex_);
+  match_observer_ = std::move(observer);
 }
 
 void ReaderEvents::on_requested_incompatible_qos(fdds::DataReader*, const fdds::RequestedIncompatibleQosStatus& status) {

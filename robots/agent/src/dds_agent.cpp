@@ -84,18 +84,31 @@ DdsDriverPort::~DdsDriverPort() {
   for (auto& thread : abandoned_) thread.join();
 }
 
-namespace {
-
-struct PendingCall {
+struct DdsDriverPort::PendingCall {
   std::mutex mutex;
-  std::condition_variable done;
+  std::condition_variable done;  // a reply, a cancel, the driver's loss: execute() looks again
   std::optional<Expected<DriverResult>> reply;
   std::atomic<bool> give_up{false};  // the call is abandoned: stop waiting and re-sending
 };
 
-}  // namespace
+void DdsDriverPort::on_driver_state(bool alive) {
+  driver_present_ = alive;
+  if (!alive) wake_pending();
+}
 
-void DdsDriverPort::on_driver_state(bool alive) { driver_present_ = alive; }
+// The state the waiting call looks at changed (an atomic set before this):
+// taking the call's mutex before notifying means a wait that has just checked
+// it is asleep by now, so the wake-up is not lost.
+void DdsDriverPort::wake_pending() {
+  std::shared_ptr<PendingCall> pending;
+  {
+    std::lock_guard<std::mutex> lock(pending_mutex_);
+    pending = pending_;
+  }
+  if (!pending) return;
+  { std::lock_guard<std::mutex> lock(pending->mutex); }
+  pending->done.notify_all();
+}
 
 PrimitiveResult DdsDriverPort::execute(const DriverCall& call, const std::atomic<bool>& cancel) {
   if (!requester_.wait_for_service(options_.driver_discovery)) {
@@ -128,11 +141,20 @@ PrimitiveResult DdsDriverPort::execute(const DriverCall& call, const std::atomic
     pending->reply.emplace(std::move(reply));
     pending->done.notify_all();
   });
+  {
+    std::lock_guard<std::mutex> current(pending_mutex_);
+    pending_ = pending;
+  }
   std::unique_lock<std::mutex> lock(pending->mutex);
   std::optional<std::chrono::steady_clock::time_point> cancelled_at;
   bool driver_lost = false;
+  // Asleep until the reply, a cancel (cancel() wakes this), the driver's loss
+  // (on_driver_state), the program's time limit or the end of the cancel grace.
   while (!pending->reply) {
-    pending->done.wait_for(lock, std::chrono::milliseconds(20));
+    const auto wake_at = cancelled_at ? *cancelled_at + options_.cancel_grace : call.deadline;
+    pending->done.wait_until(lock, std::min(wake_at, std::chrono::steady_clock::now() + kLongestSleep), [&] {
+      return pending->reply.has_value() || (cancel.load() && !cancelled_at) || !driver_alive();
+    });
     if (pending->reply) break;
     const auto now = std::chrono::steady_clock::now();
     if (!cancelled_at && now > call.deadline) {
@@ -155,9 +177,14 @@ PrimitiveResult DdsDriverPort::execute(const DriverCall& call, const std::atomic
       break;
     }
   }
+  {
+    std::lock_guard<std::mutex> current(pending_mutex_);
+    pending_.reset();
+  }
   if (!pending->reply) {
     pending->give_up = true;
     lock.unlock();
+    requester_.wake_waiters();  // the caller thread stops waiting for the reply
     std::lock_guard<std::mutex> abandoned(abandoned_mutex_);
     abandoned_.push_back(std::move(caller));
     if (driver_lost) {
@@ -191,6 +218,7 @@ void DdsDriverPort::cancel(const std::string& goal_id, const std::string& reason
   message.goal_id(goal_id);
   message.reason(reason);
   if (Status written = cancel_writer_.write(message); !written) spdlog::warn("{}", written.error().message);
+  wake_pending();  // the waiting call starts its cancel grace now
 }
 
 // --- outputs ----------------------------------------------------------------

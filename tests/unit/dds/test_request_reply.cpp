@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -68,6 +69,73 @@ TEST(RequestReply, SilentReplierTimesOut) {
   auto reply = client.call(LlmRequest{}, 500ms);
   ASSERT_FALSE(reply);
   EXPECT_EQ(reply.error().code, ErrorCode::kTimeout);
+}
+
+// A call waits for its reply asleep: it wakes for the reply, a match or
+// unmatch, and its safety re-send (after 1 s), not every few milliseconds.
+// A driver's goal stays outstanding for the whole drive, so a polling wait
+// cost every moving robot tens of wake-ups a second.
+TEST(RequestReply, AWaitingCallSleepsUntilSomethingHappens) {
+  const auto isolation = testing::make_isolation();
+  dds::Participant server_side(testing::participant_options(isolation, "slow"));
+  std::mutex mutex;
+  std::vector<LlmReplier::Reply> held;
+  LlmReplier replier(server_side, topics::kLlmRequest, topics::kLlmReply, [&](const LlmRequest&, LlmReplier::Reply reply) {
+    std::lock_guard<std::mutex> lock(mutex);
+    held.push_back(std::move(reply));  // answered later, from the test's thread
+  });
+  dds::Participant client_side(testing::participant_options(isolation, "patient"));
+  LlmRequester client(client_side, topics::kLlmRequest, topics::kLlmReply, "patient");
+  ASSERT_TRUE(client.wait_for_service(5s));
+  const std::uint64_t before = client.wakeups();
+  Expected<LlmReply> result = make_error(ErrorCode::kInternal, "not called");
+  std::thread caller([&] { result = client.call(LlmRequest{}, 10s); });
+  ASSERT_TRUE(eventually([&] {
+    std::lock_guard<std::mutex> lock(mutex);
+    return !held.empty();
+  }, 5000ms));
+  std::this_thread::sleep_for(1500ms);  // the reply takes its time; the call waits meanwhile
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    LlmReply answer;
+    answer.ok(true);
+    answer.content("late");
+    held.front()(answer);
+  }
+  caller.join();
+  ASSERT_TRUE(result) << result.error().message;
+  EXPECT_EQ(result->content(), "late");
+  // The re-send after 1 s, the reply, perhaps a copy's repeated reply: a few,
+  // where a 25 ms poll woke 60 times.
+  EXPECT_LE(client.wakeups() - before, 5u);
+}
+
+// A caller that gives up is woken at once, not at the call's timeout (no
+// periodic re-send here either, which would wake it after 1 s).
+TEST(RequestReply, AGivenUpCallReturnsWhenWoken) {
+  const auto isolation = testing::make_isolation();
+  dds::Participant server_side(testing::participant_options(isolation, "mute"));
+  LlmReplier replier(server_side, topics::kLlmRequest, topics::kLlmReply, [](const LlmRequest&, auto) {});
+  dds::Participant client_side(testing::participant_options(isolation, "quitter"));
+  dds::RequesterOptions options;
+  options.resend_first = std::chrono::milliseconds(0);
+  LlmRequester client(client_side, topics::kLlmRequest, topics::kLlmReply, "quitter", options);
+  ASSERT_TRUE(client.wait_for_service(5s));
+  std::atomic<bool> give_up{false};
+  std::atomic<bool> returned{false};
+  Expected<LlmReply> result = make_error(ErrorCode::kInternal, "not called");
+  std::thread caller([&] {
+    result = client.call(LlmRequest{}, 60s, &give_up);
+    returned = true;
+  });
+  std::this_thread::sleep_for(200ms);
+  EXPECT_FALSE(returned.load());
+  give_up = true;
+  client.wake_waiters();
+  EXPECT_TRUE(eventually([&] { return returned.load(); }, 5000ms)) << "still waiting after being woken";
+  caller.join();
+  ASSERT_FALSE(result);
+  EXPECT_EQ(result.error().code, ErrorCode::kCancelled);
 }
 
 // Moves the participant's publisher (its writers) to another partition:

@@ -87,6 +87,10 @@ class Reader {
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
 
+  // `observer` runs whenever a writer matched or went away (on a Fast DDS
+  // thread: it must not call back into Fast DDS, ReaderEvents::observe_matches).
+  void observe_matches(std::function<void()> observer) { events_.observe_matches(std::move(observer)); }
+
   int matched_writers() const {
     eprosima::fastdds::dds::SubscriptionMatchedStatus status;
     reader_->get_subscription_matched_status(status);

@@ -8,7 +8,7 @@
 // of the absolute `current_count`, not from `current_count_change`: Fast DDS
 // 2.9.1 hands the listener its live status, and any thread calling
 // get_subscription_matched_status() meanwhile (Reader::matched_writers(),
-// polled by every waiting Requester) resets the change to 0, so a rematch
+// read by a waiting Requester) resets the change to 0, so a rematch
 // looked like no change and a writer stayed "lost" for good.
 #pragma once
 
@@ -40,6 +40,10 @@ class ReaderEvents : public eprosima::fastdds::dds::DataReaderListener {
   // Instances that missed the requested deadline since the last call, oldest
   // first. Fast DDS repeats a miss every period while an instance stays silent.
   std::vector<HandleBytes> take_deadline_misses();
+  // `observer` runs on every match or unmatch, on the Fast DDS thread that
+  // reports it (it must not call back into Fast DDS: WriterEvents::observe_matches).
+  // An empty observer stops the calls; it returns once none is in flight.
+  void observe_matches(std::function<void()> observer);
 
   void on_liveliness_changed(eprosima::fastdds::dds::DataReader* reader,
                              const eprosima::fastdds::dds::LivelinessChangedStatus& status) override;
@@ -62,6 +66,8 @@ class ReaderEvents : public eprosima::fastdds::dds::DataReaderListener {
   std::mutex mutex_;
   std::vector<WriterEvent> events_;
   std::vector<HandleBytes> deadline_misses_;
+  std::mutex observer_mutex_;
+  std::function<void()> match_observer_;  // under observer_mutex_, held while it runs
 };
 
 HandleBytes handle_bytes(const eprosima::fastrtps::rtps::InstanceHandle_t& handle);

@@ -6,8 +6,12 @@
 // requester watches the set of matched repliers and re-sends the same request
 // (same request id) whenever a new one appears (request topics are volatile,
 // so a replier that started after the write never saw it), and, as a safety
-// net for a restart quicker than the polling, again after 1 s, 2 s, 4 s, ...
-// (at most every 8 s) while no reply has come. Repliers
+// net for a restart too quick to be seen as one (an unmatch and a match
+// between two looks), again after 1 s, 2 s, 4 s, ... (at most every 8 s)
+// while no reply has come. A waiting call sleeps until something happens: a
+// reply, a match or unmatch on either topic (the endpoints' listeners), the
+// next re-send, the caller giving up (wake_waiters), or the timeout; it does
+// not poll. Repliers
 // de-duplicate by (client id, request id): a copy of a request still being
 // handled is dropped, a copy of one already answered gets the same reply
 // again. So delivery is at-least-once to every live replier and handling is
@@ -17,6 +21,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdint>
 #include <condition_variable>
 #include <functional>
 #include <map>
@@ -37,8 +42,6 @@ namespace comuros::dds {
 struct RequesterOptions {
   // Re-send outstanding requests when a new replier matches (see above).
   bool resend_on_new_replier = true;
-  // How often a waiting call looks at the matched repliers.
-  std::chrono::milliseconds poll_interval{25};
   // Unanswered requests are also re-sent after this, then at doubling
   // intervals up to resend_max (0 = never).
   std::chrono::milliseconds resend_first{1000};
@@ -56,29 +59,57 @@ class Requester {
         // Replies to other clients are not even sent here (first_string_filter.h);
         // on_reply still checks, for writers that cannot filter.
         reader_(participant, reply_topic, [this](const Rep& reply) { on_reply(reply); }, {}, {},
-                typename Reader<Rep>::FirstStringFilter{client_id_}) {}
+                typename Reader<Rep>::FirstStringFilter{client_id_}) {
+    writer_.observe_matches([this] { matches_changed(); });
+    reader_.observe_matches([this] { matches_changed(); });
+  }
+  // No match callback may run once the members it uses are gone.
+  ~Requester() {
+    reader_.observe_matches({});
+    writer_.observe_matches({});
+  }
+  Requester(const Requester&) = delete;
+  Requester& operator=(const Requester&) = delete;
 
   const std::string& client_id() const { return client_id_; }
 
   // True once a replier is matched both ways (our request writer sees its
   // reader and our reply reader sees its writer).
-  bool wait_for_service(std::chrono::milliseconds timeout) const {
+  bool wait_for_service(std::chrono::milliseconds timeout) {
     const auto until = std::chrono::steady_clock::now() + timeout;
-    while (writer_.matched_readers() == 0 || reader_.matched_writers() == 0) {
-      if (std::chrono::steady_clock::now() >= until) return false;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    for (;;) {
+      // The counts are read without mutex_: Fast DDS calls matches_changed
+      // holding its own locks, and it takes mutex_.
+      const std::uint64_t seen = match_generation_.load();
+      if (service_matched()) return true;
+      std::unique_lock<std::mutex> lock(mutex_);
+      if (!replied_.wait_until(lock, until, [&] { return match_generation_.load() != seen; })) return false;
+      ++wakeups_;
     }
-    return true;
   }
 
   // True while a replier is matched both ways.
   bool service_matched() const { return writer_.matched_readers() > 0 && reader_.matched_writers() > 0; }
 
+  // Wakes every waiting call to look at its give_up flag again: call it
+  // after setting one.
+  void wake_waiters() {
+    { std::lock_guard<std::mutex> lock(mutex_); }
+    replied_.notify_all();
+  }
+
+  // How often waiting calls woke up so far (for tests: a wait wakes for
+  // events, not on a timer).
+  std::uint64_t wakeups() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return wakeups_;
+  }
+
   // Sends `request` (its header is filled in here) and waits for the reply.
   // Thread-safe: concurrent calls wait independently. `give_up`, when given
-  // and set, ends the wait early (kCancelled) and stops any re-sending: a
-  // caller that has abandoned a request must not have it re-sent to a
-  // replier that appears later.
+  // and set (then wake_waiters()), ends the wait early (kCancelled) and stops
+  // any re-sending: a caller that has abandoned a request must not have it
+  // re-sent to a replier that appears later.
   Expected<Rep> call(Req request, std::chrono::milliseconds timeout, const std::atomic<bool>* give_up = nullptr) {
     const auto until = std::chrono::steady_clock::now() + timeout;
     const auto remaining = [&] {
@@ -105,10 +136,17 @@ class Requester {
     std::unique_lock<std::mutex> lock(mutex_);
     const auto answered = [&] { return pending_.at(request_id).has_value(); };
     const auto abandoned = [&] { return give_up != nullptr && give_up->load(); };
+    std::uint64_t seen = match_generation_.load();
     while (!answered() && !abandoned() && std::chrono::steady_clock::now() < until) {
-      replied_.wait_until(lock, std::min(until, std::chrono::steady_clock::now() + options_.poll_interval), answered);
+      const bool resends = options_.resend_on_new_replier;
+      const auto wake_at = resends && watch.period.count() > 0 ? std::min(until, watch.next_resend) : until;
+      replied_.wait_until(lock, wake_at, [&] {
+        return answered() || abandoned() || (resends && match_generation_.load() != seen);
+      });
+      ++wakeups_;
       if (abandoned()) break;
-      if (answered() || !options_.resend_on_new_replier) continue;
+      if (answered() || !resends) continue;
+      seen = match_generation_.load();
       lock.unlock();
       if (watch.changed(writer_.matched_readers(), reader_.matched_writers(), options_.resend_max)) {
         if (Status written = writer_.write(request); written) ++watch.resent;
@@ -171,6 +209,13 @@ class Requester {
     found->second = reply;
     replied_.notify_all();
   }
+  // From the endpoints' listeners, on Fast DDS threads holding Fast DDS's
+  // locks: only counts and wakes (mutex_ is never held while calling Fast DDS).
+  void matches_changed() {
+    ++match_generation_;
+    { std::lock_guard<std::mutex> lock(mutex_); }
+    replied_.notify_all();
+  }
   void forget(const std::string& request_id) {
     std::lock_guard<std::mutex> lock(mutex_);
     pending_.erase(request_id);
@@ -179,9 +224,11 @@ class Requester {
   std::string client_id_;
   RequesterOptions options_;
   Writer<Req> writer_;
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
   std::condition_variable replied_;
   std::map<std::string, std::optional<Rep>> pending_;
+  std::atomic<std::uint64_t> match_generation_{0};  // bumped on every match or unmatch of either endpoint
+  std::uint64_t wakeups_ = 0;                       // under mutex_
   Reader<Rep> reader_;  // last: its thread may call on_reply as soon as it exists
 };
 

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <string>
 #include <thread>
 
@@ -13,6 +14,7 @@
 
 #include "comuros/dds/participant.h"
 #include "comuros/dds/topic.h"
+#include "comuros/dds/writer_events.h"
 #include "comuros/errors.h"
 #include "comuros/expected.h"
 
@@ -51,6 +53,13 @@ class Writer {
     return {};
   }
 
+  // `observer` runs whenever a reader matched or went away (on a Fast DDS
+  // thread: see WriterEvents::observe_matches for what it must not do).
+  void observe_matches(std::function<void()> observer) {
+    events_.observe_matches(std::move(observer));
+    writer_->set_listener(&events_, eprosima::fastdds::dds::StatusMask::publication_matched());
+  }
+
   int matched_readers() const {
     eprosima::fastdds::dds::PublicationMatchedStatus status;
     writer_->get_publication_matched_status(status);
@@ -77,6 +86,7 @@ class Writer {
  private:
   Participant& participant_;
   std::string topic_name_;
+  WriterEvents events_;  // outlives writer_ (deleted in the destructor's body)
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
 };
 

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -53,6 +54,11 @@ class DdsDriverPort : public DriverPort {
   void on_driver_state(bool alive);
 
  private:
+  struct PendingCall;
+  // The longest a waiting call sleeps without news (a guard, not a poll:
+  // every change it waits for wakes it).
+  static constexpr std::chrono::seconds kLongestSleep{60};
+  void wake_pending();
   std::string robot_;
   bool driver_alive() const { return driver_present_.load(); }
   std::atomic<bool> driver_present_{true};  // until its DriverState says otherwise (no state yet says nothing)
@@ -63,6 +69,8 @@ class DdsDriverPort : public DriverPort {
   dds::Writer<DriverCancel> cancel_writer_;
   std::mutex abandoned_mutex_;
   std::vector<std::thread> abandoned_;
+  std::mutex pending_mutex_;
+  std::shared_ptr<PendingCall> pending_;  // the call execute() waits for, if any
 };
 
 class DdsOutputs : public AgentOutputs {
