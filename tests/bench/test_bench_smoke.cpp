@@ -163,6 +163,8 @@ TEST_F(BenchSmoke, ScaleStartsATeamAndDispatchesToAll) {
     EXPECT_GT(round["plan_ms"].get<double>(), 0.0) << round.dump();
   }
   EXPECT_EQ(result["dispatch_to_all"]["in_progress_ms"]["n"], 6);
+  EXPECT_EQ(result["moving"]["cpu_percent_of_one_core"]["n"], 2) << result.dump();
+  EXPECT_GT(result["moving"]["cpu_percent_of_one_core"]["p50"].get<double>(), 0.0);
   // The raw DDS baseline: as many bare peers as the system's processes, each answered.
   const json& dds = result["dds_baseline"];
   EXPECT_EQ(dds["processes"], 10) << result.dump();

@@ -156,6 +156,7 @@ struct RoundFigures {
   double after_plan_ms = 0.0;        // the planner's reply -> the last IN_PROGRESS
   double window_s = 0.0;
   CpuUse cpu;                        // every child, command -> last IN_PROGRESS
+  CpuUse moving_cpu;                 // every child, last IN_PROGRESS -> every robot ended its hop
   std::vector<double> in_progress_ms, goal_ms, assigned_ms, reaction_ms;  // per robot
   std::string answer;
 };
@@ -351,14 +352,21 @@ int bench_scale(int argc, char** argv) {
     }
     if (const std::optional<ChatRecord> answer = answer_to(dispatch->id())) figures.answer = answer->text.substr(0, 300);
     const bool complete = figures.robots_in_progress == static_cast<size_t>(robots);
-    measured_rounds.push_back(std::move(figures));
-    if (!complete) break;  // a robot never took its step: the next round would not start from idle
-    if (round + 1 < rounds) {
-      if (!arrivals.wait_finished(static_cast<size_t>(robots), timeout)) {
-        return fail("round " + std::to_string(round + 1) + ": not every robot finished its hop within the timeout", group);
-      }
-      std::this_thread::sleep_for(1s);  // the last states and the world's final samples
+    if (!complete) {
+      measured_rounds.push_back(std::move(figures));
+      break;  // a robot never took its step: the next round would not start from idle
     }
+    // The team in motion: every child's CPU from the last IN_PROGRESS until
+    // every robot ended its hop.
+    const auto moving_cpu_before = cpu_seconds_now(group.children());
+    const auto moving_start = Clock::now();
+    if (!arrivals.wait_finished(static_cast<size_t>(robots), timeout)) {
+      return fail("round " + std::to_string(round + 1) + ": not every robot finished its hop within the timeout", group);
+    }
+    const double moving_s = ms_between(moving_start, Clock::now()) / 1000.0;
+    figures.moving_cpu = cpu_since(group.children(), moving_cpu_before, moving_s, child_kind);
+    measured_rounds.push_back(std::move(figures));
+    if (round + 1 < rounds) std::this_thread::sleep_for(1s);  // the last states and the world's final samples
   }
   group.stop();
 
@@ -368,6 +376,8 @@ int bench_scale(int argc, char** argv) {
   std::vector<double> round_all_ms, round_plan_ms, round_model_ms, round_after_plan_ms, round_cpu_ms, round_cpu_percent,
       round_window_s, in_progress_ms, goal_ms, assigned_ms, reaction_ms;
   std::map<std::string, double> cpu_by_kind;  // mean over the rounds
+  std::vector<double> round_moving_percent;
+  std::map<std::string, double> moving_by_kind;  // mean over the complete rounds
   json per_round = json::array();
   bool all_in_progress = static_cast<int>(measured_rounds.size()) == rounds;
   for (const RoundFigures& figures : measured_rounds) {
@@ -378,6 +388,10 @@ int bench_scale(int argc, char** argv) {
       round_plan_ms.push_back(figures.plan_ms);
       round_model_ms.push_back(figures.planner_model_ms);
       if (complete) round_after_plan_ms.push_back(figures.after_plan_ms);
+    }
+    if (complete) {
+      round_moving_percent.push_back(figures.moving_cpu.percent);
+      for (const auto& [kind, percent] : figures.moving_cpu.percent_by_kind) moving_by_kind[kind] += percent;
     }
     round_cpu_ms.push_back(figures.cpu.seconds * 1000.0);
     round_cpu_percent.push_back(figures.cpu.percent);
@@ -395,8 +409,11 @@ int bench_scale(int argc, char** argv) {
                          {"plan_ms", figures.plan_ms},
                          {"after_plan_all_in_progress_ms", complete ? figures.after_plan_ms : -1.0},
                          {"cpu_ms", figures.cpu.seconds * 1000.0},
-                         {"cpu_percent_of_one_core", figures.cpu.percent}});
+                         {"cpu_percent_of_one_core", figures.cpu.percent},
+                         {"moving_cpu_percent_of_one_core", complete ? figures.moving_cpu.percent : -1.0}});
   }
+  for (auto& [kind, percent] : moving_by_kind) percent /= static_cast<double>(std::max<size_t>(1, round_moving_percent.size()));
+  const bench::Summary rounds_moving = bench::summarize(round_moving_percent);
   const bench::Summary rounds_all = bench::summarize(round_all_ms), rounds_plan = bench::summarize(round_plan_ms),
                        rounds_model = bench::summarize(round_model_ms),
                        rounds_after = bench::summarize(round_after_plan_ms), rounds_cpu = bench::summarize(round_cpu_ms),
@@ -424,6 +441,8 @@ int bench_scale(int argc, char** argv) {
                    {"all_ready_ms", all_ready_ms}}},
                  {"idle", {{"window_s", idle_window_s}, {"cpu_percent_of_one_core", idle_cpu.percent}, {"cpu_percent_by_kind", idle_cpu.percent_by_kind}}},
                  {"rss_mb", {{"agent", bench::to_json(agents)}, {"driver", bench::to_json(drivers)}, {"services", services_rss}}},
+                 // Every robot driving its hop (after the dispatch, until all ended it).
+                 {"moving", {{"cpu_percent_of_one_core", bench::to_json(rounds_moving)}, {"cpu_percent_by_kind", moving_by_kind}}},
                  {"dispatch_to_all",
                   {{"rounds", rounds},
                    {"rounds_measured", measured_rounds.size()},
@@ -511,6 +530,13 @@ int bench_scale(int argc, char** argv) {
   table.add({"idle CPU, whole system", bench::fixed(idle_cpu.percent, 1) + " % of one core",
              dds_cell([](const DdsBaseline& b) { return bench::fixed(b.idle_cpu_percent, 1) + " %"; }), "< 5 %"});
   for (const auto& [kind, percent] : idle_cpu.percent_by_kind) table.add({"  idle CPU " + kind, bench::fixed(percent, 1) + " %", "-", "-"});
+  if (rounds_moving.n > 0) {
+    table.add({"CPU while every robot drives", bench::fixed(rounds_moving.p50, 1) + " % of one core (p50 of " +
+                                                   std::to_string(rounds_moving.n) + " rounds)", "-", "-"});
+    for (const auto& [kind, percent] : moving_by_kind) {
+      if (percent >= 1.0) table.add({"  " + kind, bench::fixed(percent, 1) + " %", "-", "-"});
+    }
+  }
   const std::string discovery = std::string(discovery_server ? "discovery server" : "multicast discovery") + ", lease " +
                                 std::to_string(options.lease.count()) + " ms";
   const std::string out = "scale, " + std::to_string(robots) + " robots, builtin model, " + discovery +
