@@ -263,7 +263,11 @@ int bench_scale(int argc, char** argv) {
     if (auto started = group.start(spec); !started) return fail(started.error().message, group);
   }
   const double spawn_ms = ms_between(launch, Clock::now());
-  if (!commands.wait_for_readers(1, timeout)) return fail("the task manager's command reader never matched", group);
+  // A child that died (the discovery server's assertion, docs/dds.md) is said at once, not at the timeout.
+  while (!commands.wait_for_readers(1, 200ms)) {
+    if (Status alive = no_child_exited(group); !alive) return fail(alive.error().message, group);
+    if (Clock::now() - launch >= timeout) return fail("the task manager's command reader never matched", group);
+  }
   auto probe = send("hello");
   if (!probe) return fail(probe.error().message, group);
   // Matching is asymmetric: our writer may see the task manager's reader
@@ -272,6 +276,7 @@ int bench_scale(int argc, char** argv) {
   std::optional<ChatRecord> probe_answer;
   auto resend_at = Clock::now() + 200ms;
   while (!(probe_answer = answer_to(probe->id())) && Clock::now() - launch < timeout) {
+    if (Status alive = no_child_exited(group); !alive) return fail(alive.error().message, group);
     if (Clock::now() >= resend_at) {
       (void)commands.write(*probe);
       resend_at = Clock::now() + 200ms;
@@ -361,6 +366,7 @@ int bench_scale(int argc, char** argv) {
     const auto moving_cpu_before = cpu_seconds_now(group.children());
     const auto moving_start = Clock::now();
     if (!arrivals.wait_finished(static_cast<size_t>(robots), timeout)) {
+      if (Status alive = no_child_exited(group); !alive) return fail(alive.error().message, group);
       return fail("round " + std::to_string(round + 1) + ": not every robot finished its hop within the timeout", group);
     }
     const double moving_s = ms_between(moving_start, Clock::now()) / 1000.0;

@@ -81,19 +81,24 @@ std::string log_tail(const std::filesystem::path& log, size_t lines) {
   return out;
 }
 
+Status no_child_exited(process::ProcessGroup& group) {
+  for (const auto& [name, status] : group.reap()) {
+    for (const process::Child& child : group.children()) {
+      if (child.name == name) {
+        return make_error(ErrorCode::kFailed, name + " exited early (status " + std::to_string(status) + "); " +
+                                                  child.log.string() + " ends with:\n" + log_tail(child.log, 8));
+      }
+    }
+  }
+  return {};
+}
+
 Status wait_until_ready(process::ProcessGroup& group, const MissionObserver& observer, const scenario::Scenario& scenario,
                         std::chrono::milliseconds timeout, const std::function<bool()>& keep_waiting) {
   const auto expected = expected_services(scenario);
   const auto until = std::chrono::steady_clock::now() + timeout;
   while (true) {
-    for (const auto& [name, status] : group.reap()) {
-      for (const process::Child& child : group.children()) {
-        if (child.name == name) {
-          return make_error(ErrorCode::kFailed, name + " exited early (status " + std::to_string(status) + "); " +
-                                                    child.log.string() + " ends with:\n" + log_tail(child.log, 8));
-        }
-      }
-    }
+    if (Status alive = no_child_exited(group); !alive) return alive;
     const auto ready = observer.ready_services();
     std::string missing;
     for (const std::string& name : expected) {

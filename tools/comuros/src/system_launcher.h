@@ -57,4 +57,8 @@ Status wait_until_ready(process::ProcessGroup& group, const MissionObserver& obs
 // The last lines of a child's log, for error messages.
 std::string log_tail(const std::filesystem::path& log, size_t lines);
 
+// An error naming the first child of `group` that exited since the last look
+// (its exit status and the end of its log), or success if none did.
+Status no_child_exited(process::ProcessGroup& group);
+
 }  // namespace comuros::cli
