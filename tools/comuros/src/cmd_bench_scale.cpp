@@ -149,8 +149,11 @@ std::string child_kind(const std::string& name) {
 
 // One round of the dispatch: what the bench saw after one command.
 struct RoundFigures {
-  size_t robots_in_progress = 0;
-  double all_in_progress_ms = 0.0;   // the last robot's IN_PROGRESS (complete rounds only)
+  size_t robots_in_progress() const { return in_progress_ms.size(); }
+  // The last robot's IN_PROGRESS (a figure of complete rounds only).
+  double all_in_progress_ms() const {
+    return in_progress_ms.empty() ? 0.0 : *std::max_element(in_progress_ms.begin(), in_progress_ms.end());
+  }
   double plan_ms = -1.0;             // the planner's reply seen here; -1: not seen
   double planner_model_ms = -1.0;    // of which the model's own time
   double after_plan_ms = 0.0;        // the planner's reply -> the last IN_PROGRESS
@@ -334,11 +337,9 @@ int bench_scale(int argc, char** argv) {
     RoundFigures figures;
     figures.window_s = ms_between(round_start, Clock::now()) / 1000.0;
     figures.cpu = cpu_since(group.children(), cpu_before, figures.window_s, child_kind);
-    figures.robots_in_progress = in_progress.size();
     const auto assignments = arrivals.assignments();
     for (const auto& [robot, at] : in_progress) {
       figures.in_progress_ms.push_back(ms_between(round_start, at));
-      figures.all_in_progress_ms = std::max(figures.all_in_progress_ms, ms_between(round_start, at));
       if (const auto assigned = assignments.find(robot); assigned != assignments.end()) {
         figures.reaction_ms.push_back(ms_between(assigned->second, at));
       }
@@ -356,8 +357,7 @@ int bench_scale(int argc, char** argv) {
       }
     }
     if (const std::optional<ChatRecord> answer = answer_to(dispatch->id())) figures.answer = answer->text.substr(0, 300);
-    const bool complete = figures.robots_in_progress == static_cast<size_t>(robots);
-    if (!complete) {
+    if (figures.robots_in_progress() != static_cast<size_t>(robots)) {
       measured_rounds.push_back(std::move(figures));
       break;  // a robot never took its step: the next round would not start from idle
     }
@@ -387,9 +387,9 @@ int bench_scale(int argc, char** argv) {
   json per_round = json::array();
   bool all_in_progress = static_cast<int>(measured_rounds.size()) == rounds;
   for (const RoundFigures& figures : measured_rounds) {
-    const bool complete = figures.robots_in_progress == static_cast<size_t>(robots);
+    const bool complete = figures.robots_in_progress() == static_cast<size_t>(robots);
     all_in_progress = all_in_progress && complete;
-    if (complete) round_all_ms.push_back(figures.all_in_progress_ms);
+    if (complete) round_all_ms.push_back(figures.all_in_progress_ms());
     if (figures.plan_ms >= 0.0) {
       round_plan_ms.push_back(figures.plan_ms);
       round_model_ms.push_back(figures.planner_model_ms);
@@ -402,22 +402,22 @@ int bench_scale(int argc, char** argv) {
     round_cpu_ms.push_back(figures.cpu.seconds * 1000.0);
     round_cpu_percent.push_back(figures.cpu.percent);
     round_window_s.push_back(figures.window_s);
-    for (const auto& [kind, percent] : figures.cpu.percent_by_kind) {
-      cpu_by_kind[kind] += percent / static_cast<double>(measured_rounds.size());
-    }
+    for (const auto& [kind, percent] : figures.cpu.percent_by_kind) cpu_by_kind[kind] += percent;
     auto append = [](std::vector<double>& to, const std::vector<double>& from) { to.insert(to.end(), from.begin(), from.end()); };
     append(in_progress_ms, figures.in_progress_ms);
     append(goal_ms, figures.goal_ms);
     append(assigned_ms, figures.assigned_ms);
     append(reaction_ms, figures.reaction_ms);
-    per_round.push_back({{"robots_in_progress", figures.robots_in_progress},
-                         {"all_in_progress_ms", complete ? figures.all_in_progress_ms : -1.0},
+    per_round.push_back({{"robots_in_progress", figures.robots_in_progress()},
+                         {"all_in_progress_ms", complete ? figures.all_in_progress_ms() : -1.0},
                          {"plan_ms", figures.plan_ms},
                          {"after_plan_all_in_progress_ms", complete ? figures.after_plan_ms : -1.0},
                          {"cpu_ms", figures.cpu.seconds * 1000.0},
                          {"cpu_percent_of_one_core", figures.cpu.percent},
                          {"moving_cpu_percent_of_one_core", complete ? figures.moving_cpu.percent : -1.0}});
   }
+  // Sums over the rounds above, means from here on.
+  for (auto& [kind, percent] : cpu_by_kind) percent /= static_cast<double>(std::max<size_t>(1, measured_rounds.size()));
   for (auto& [kind, percent] : moving_by_kind) percent /= static_cast<double>(std::max<size_t>(1, round_moving_percent.size()));
   const bench::Summary rounds_moving = bench::summarize(round_moving_percent);
   const bench::Summary rounds_all = bench::summarize(round_all_ms), rounds_plan = bench::summarize(round_plan_ms),
@@ -431,8 +431,8 @@ int bench_scale(int argc, char** argv) {
       measured_rounds.empty() ? 0
                               : std::min_element(measured_rounds.begin(), measured_rounds.end(),
                                                  [](const RoundFigures& a, const RoundFigures& b) {
-                                                   return a.robots_in_progress < b.robots_in_progress;
-                                                 })->robots_in_progress;
+                                                   return a.robots_in_progress() < b.robots_in_progress();
+                                                 })->robots_in_progress();
   json result = {{"benchmark", "scale"},
                  {"machine", bench::to_json(machine)},
                  {"robots", robots},
@@ -513,10 +513,10 @@ int bench_scale(int argc, char** argv) {
                       bench::fixed(b.dispatch_ms.max, 1) + ")";
              }),
              "< 200 ms"});
-  if (measured_rounds.size() > 1 && measured_rounds.front().robots_in_progress == static_cast<size_t>(robots)) {
+  if (measured_rounds.size() > 1 && measured_rounds.front().robots_in_progress() == static_cast<size_t>(robots)) {
     // The first command after start-up also pays for first use (the
     // gateway's and task manager's first plan, lazily bound code): shown apart.
-    table.add({"  first round", bench::fixed(measured_rounds.front().all_in_progress_ms, 1) + " ms", "-", "-"});
+    table.add({"  first round", bench::fixed(measured_rounds.front().all_in_progress_ms(), 1) + " ms", "-", "-"});
   }
   table.add({"  median robot IN_PROGRESS", bench::fixed(progress.p50, 1) + " ms", "-", "-"});
   table.add({"  of which the plan (model)", bench::fixed(rounds_plan.p50, 1) + " ms (" + bench::fixed(rounds_model.p50, 1) + " ms)", "-", "-"});
