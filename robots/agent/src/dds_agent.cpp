@@ -92,8 +92,13 @@ struct DdsDriverPort::PendingCall {
 };
 
 void DdsDriverPort::on_driver_state(bool alive) {
-  driver_present_ = alive;
-  if (!alive) wake_pending();
+  const bool was_alive = driver_present_.exchange(alive);
+  if (!alive) {
+    wake_pending();
+  } else if (!was_alive) {
+    { std::lock_guard<std::mutex> lock(driver_back_mutex_); }
+    driver_back_.notify_all();
+  }
 }
 
 // The state the waiting call looks at changed (an atomic set before this):
@@ -114,10 +119,11 @@ PrimitiveResult DdsDriverPort::execute(const DriverCall& call, const std::atomic
   if (!requester_.wait_for_service(options_.driver_discovery)) {
     return {false, "no driver is reachable on " + goal_topic_, {}};
   }
-  // A driver that went away may be restarting: give it the discovery time to come back.
-  const auto discovery_until = std::chrono::steady_clock::now() + options_.driver_discovery;
-  while (!driver_alive() && std::chrono::steady_clock::now() < discovery_until) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  // A driver that went away may be restarting: give it the discovery time to
+  // come back (on_driver_state wakes this when it does).
+  {
+    std::unique_lock<std::mutex> lock(driver_back_mutex_);
+    driver_back_.wait_for(lock, options_.driver_discovery, [&] { return driver_alive(); });
   }
   if (!driver_alive()) {
     return {false, "the driver of " + robot_ + " is gone (no " + state_topic_ +

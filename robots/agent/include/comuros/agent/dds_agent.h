@@ -3,6 +3,7 @@
 #pragma once
 
 #include <chrono>
+#include <condition_variable>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -62,6 +63,8 @@ class DdsDriverPort : public DriverPort {
   std::string robot_;
   bool driver_alive() const { return driver_present_.load(); }
   std::atomic<bool> driver_present_{true};  // until its DriverState says otherwise (no state yet says nothing)
+  std::mutex driver_back_mutex_;
+  std::condition_variable driver_back_;  // the driver's state came back after it was gone
   DdsAgentOptions options_;
   std::string goal_topic_;   // for messages
   std::string state_topic_;
